@@ -1,0 +1,747 @@
+//! Case files: the TOML schema, `--set` overrides and validation.
+//!
+//! Every error names the file, the line where it can be found, the field and what is allowed
+//! (see `docs/case-format.md`). Unknown keys are rejected.
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::path::Path;
+
+/// A whole case, as read from TOML. Field by field in `docs/case-format.md`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    pub name: String,
+    #[serde(default = "default_gravity")]
+    pub gravity: f64,
+    pub tank: Tank,
+    pub fluid: Fluid,
+    pub particles: Particles,
+    #[serde(default)]
+    pub scheme: Scheme,
+    pub time: Time,
+    #[serde(default)]
+    pub excitation: Excitation,
+    #[serde(default)]
+    pub output: Output,
+}
+
+fn default_gravity() -> f64 {
+    9.8
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Top {
+    /// A fixed roof of wall particles at the tank height.
+    Roof,
+    /// No roof; the computational domain extends above the tank.
+    Open,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Tank {
+    /// Inner width, m.
+    pub width: f64,
+    /// Inner height, m.
+    pub height: f64,
+    pub top: Top,
+    #[serde(default = "default_wall_layers")]
+    pub wall_layers: u32,
+}
+
+fn default_wall_layers() -> u32 {
+    3
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Fluid {
+    /// Still-water depth (fill), m.
+    pub depth: f64,
+    /// Reference density ρ0, kg/m³.
+    pub density: f64,
+    /// Dynamic viscosity μ, Pa·s.
+    pub viscosity: f64,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Particles {
+    /// Initial lattice spacing dx, m.
+    pub spacing: f64,
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum SchemeKind {
+    Ono2007,
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum NegativePressure {
+    /// p = max(p, 0): the stable default (docs/scheme.md).
+    Clamp,
+    /// The paper read literally: negative pressures act.
+    Keep,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Scheme {
+    #[serde(default = "d_kind")]
+    pub kind: SchemeKind,
+    /// Smoothing length over spacing; the support radius is 2h.
+    #[serde(default = "d_h_over_dx")]
+    pub h_over_dx: f64,
+    #[serde(default = "d_alpha_pi")]
+    pub alpha_pi: f64,
+    #[serde(default)]
+    pub beta_pi: f64,
+    /// η of eq (17): c = η √(200 g H).
+    #[serde(default = "d_eta")]
+    pub eta: f64,
+    /// φ = phi_factor · h of eq (11).
+    #[serde(default = "d_phi_factor")]
+    pub phi_factor: f64,
+    /// B of eq (18), Pa.
+    #[serde(default = "d_b")]
+    pub b: f64,
+    /// γ of eq (18), an integer (the power is computed by multiplication).
+    #[serde(default = "d_gamma")]
+    pub gamma: u32,
+    /// β of eq (20).
+    #[serde(default = "d_beta")]
+    pub free_surface_beta: f64,
+    #[serde(default = "d_negative_pressure")]
+    pub negative_pressure: NegativePressure,
+}
+
+fn d_kind() -> SchemeKind {
+    SchemeKind::Ono2007
+}
+fn d_h_over_dx() -> f64 {
+    1.3
+}
+fn d_alpha_pi() -> f64 {
+    0.01
+}
+fn d_eta() -> f64 {
+    0.1
+}
+fn d_phi_factor() -> f64 {
+    0.1
+}
+fn d_b() -> f64 {
+    1.013e5
+}
+fn d_gamma() -> u32 {
+    7
+}
+fn d_beta() -> f64 {
+    0.95
+}
+fn d_negative_pressure() -> NegativePressure {
+    NegativePressure::Clamp
+}
+
+impl Default for Scheme {
+    fn default() -> Self {
+        Scheme {
+            kind: d_kind(),
+            h_over_dx: d_h_over_dx(),
+            alpha_pi: d_alpha_pi(),
+            beta_pi: 0.0,
+            eta: d_eta(),
+            phi_factor: d_phi_factor(),
+            b: d_b(),
+            gamma: d_gamma(),
+            free_surface_beta: d_beta(),
+            negative_pressure: d_negative_pressure(),
+        }
+    }
+}
+
+/// The time step: a number of seconds, or `"cfl"` for dt = cfl · h / c₀ (c₀ = √(γB/ρ0)).
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(untagged)]
+pub enum TimeStep {
+    Fixed(f64),
+    Rule(TimeStepRule),
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum TimeStepRule {
+    Cfl,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Time {
+    pub dt: TimeStep,
+    /// Courant number for `dt = "cfl"`.
+    #[serde(default = "d_cfl")]
+    pub cfl: f64,
+    /// End time, s.
+    pub end: f64,
+    /// Gravity-only settling before the excitation starts, s.
+    #[serde(default)]
+    pub settling: f64,
+    /// Seconds over which gravity rises smoothly from 0 at the start (0: full gravity at once).
+    #[serde(default)]
+    pub gravity_ramp: f64,
+}
+
+fn d_cfl() -> f64 {
+    0.25
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum ExcitationKind {
+    #[default]
+    None,
+    /// Tank displacement X = A sin(ω (t − t_s)); inertial force A ω² sin(ω (t − t_s)).
+    Sinusoid,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Excitation {
+    #[serde(default)]
+    pub kind: ExcitationKind,
+    /// Displacement amplitude A, m.
+    pub amplitude: Option<f64>,
+    /// Angular frequency ω, rad/s.
+    pub omega: Option<f64>,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Output {
+    #[serde(default = "d_directory")]
+    pub directory: String,
+    /// Seconds between rows of timeseries.csv and wall_pressure.csv.
+    #[serde(default = "d_ts_interval")]
+    pub timeseries_interval: f64,
+    /// Seconds between particle snapshots; 0 writes none.
+    #[serde(default = "d_snap_interval")]
+    pub snapshot_interval: f64,
+    /// ε of eq (23), output smoothing only.
+    #[serde(default = "d_epsilon")]
+    pub pressure_smoothing: f64,
+    /// Half width, in steps, of the centred rectangular time window.
+    #[serde(default = "d_window")]
+    pub time_window: u32,
+    /// Width of the strip next to each side wall used for the wave height, in spacings.
+    #[serde(default = "d_strip")]
+    pub wave_strip: u32,
+}
+
+fn d_directory() -> String {
+    "runs/case".into()
+}
+fn d_ts_interval() -> f64 {
+    0.01
+}
+fn d_snap_interval() -> f64 {
+    0.5
+}
+fn d_epsilon() -> f64 {
+    0.5
+}
+fn d_window() -> u32 {
+    20
+}
+fn d_strip() -> u32 {
+    2
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Output {
+            directory: d_directory(),
+            timeseries_interval: d_ts_interval(),
+            snapshot_interval: d_snap_interval(),
+            pressure_smoothing: d_epsilon(),
+            time_window: d_window(),
+            wave_strip: d_strip(),
+        }
+    }
+}
+
+/// A case error: where, which field, what is wrong and what is allowed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CaseError {
+    pub file: String,
+    /// 1-based line in the file, when the field is written there.
+    pub line: Option<usize>,
+    /// Dotted field path, e.g. `particles.spacing`.
+    pub field: String,
+    pub message: String,
+}
+
+impl fmt::Display for CaseError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.line {
+            Some(l) => write!(f, "{}:{}: ", self.file, l)?,
+            None => write!(f, "{}: ", self.file)?,
+        }
+        if self.field.is_empty() {
+            write!(f, "{}", self.message)
+        } else {
+            write!(f, "field `{}`: {}", self.field, self.message)
+        }
+    }
+}
+
+impl std::error::Error for CaseError {}
+
+/// A case together with its source, so later errors can point at lines.
+#[derive(Clone, Debug)]
+pub struct LoadedCase {
+    pub case: Case,
+    pub file: String,
+    pub text: String,
+    /// The `--set` overrides applied, as given.
+    pub overrides: Vec<String>,
+}
+
+impl Case {
+    /// Reads, overrides and validates a case file.
+    pub fn load(path: &Path, overrides: &[String]) -> Result<LoadedCase, CaseError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| CaseError {
+            file: file.clone(),
+            line: None,
+            field: String::new(),
+            message: format!("cannot read the case file: {e}"),
+        })?;
+        Self::from_text(&file, &text, overrides)
+    }
+
+    /// Parses `text` (named `file` in messages), applies `KEY=VALUE` overrides, validates.
+    pub fn from_text(file: &str, text: &str, overrides: &[String]) -> Result<LoadedCase, CaseError> {
+        // First deserialise the text itself, so that schema errors carry its line numbers.
+        let case: Case = toml::from_str(text).map_err(|e| toml_error(file, text, &e))?;
+        let case = if overrides.is_empty() {
+            case
+        } else {
+            let mut table: toml::Table = toml::from_str(text).map_err(|e| toml_error(file, text, &e))?;
+            for o in overrides {
+                apply_override(&mut table, o).map_err(|(field, message)| CaseError {
+                    file: format!("--set {o}"),
+                    line: None,
+                    field,
+                    message,
+                })?;
+            }
+            Case::deserialize(table).map_err(|e| CaseError {
+                file: format!("{file} with --set {}", overrides.join(" ")),
+                line: None,
+                field: String::new(),
+                message: e.message().to_string(),
+            })?
+        };
+        let loaded = LoadedCase { case, file: file.to_string(), text: text.to_string(), overrides: overrides.to_vec() };
+        loaded.case.validate().map_err(|(field, message)| loaded.error(&field, message))?;
+        Ok(loaded)
+    }
+
+    /// Semantic checks; returns (field, message) for the first violation.
+    pub fn validate(&self) -> Result<(), (String, String)> {
+        let err = |f: &str, m: String| Err((f.to_string(), m));
+        let pos = |f: &str, v: f64, what: &str| -> Result<(), (String, String)> {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err((f.to_string(), format!("{v} is not allowed: {what} must be a positive finite number")))
+            }
+        };
+        if self.name.trim().is_empty() {
+            return err("name", "must not be empty".into());
+        }
+        pos("gravity", self.gravity, "gravitational acceleration (m/s²)")?;
+        pos("tank.width", self.tank.width, "the inner tank width (m)")?;
+        pos("tank.height", self.tank.height, "the inner tank height (m)")?;
+        pos("fluid.depth", self.fluid.depth, "the fill depth (m)")?;
+        pos("fluid.density", self.fluid.density, "the reference density (kg/m³)")?;
+        if !(self.fluid.viscosity.is_finite() && self.fluid.viscosity >= 0.0) {
+            return err("fluid.viscosity", format!("{} is not allowed: must be ≥ 0 (Pa·s)", self.fluid.viscosity));
+        }
+        pos("particles.spacing", self.particles.spacing, "the particle spacing (m)")?;
+        if self.fluid.depth > self.tank.height {
+            return err(
+                "fluid.depth",
+                format!(
+                    "{} m is deeper than the tank ({} m): the fill must be ≤ tank.height",
+                    self.fluid.depth, self.tank.height
+                ),
+            );
+        }
+        let dx = self.particles.spacing;
+        for (f, v) in
+            [("tank.width", self.tank.width), ("tank.height", self.tank.height), ("fluid.depth", self.fluid.depth)]
+        {
+            let n = v / dx;
+            if (n - n.round()).abs() > 1e-6 * n.max(1.0) || n.round() < 1.0 {
+                return err(
+                    f,
+                    format!(
+                        "{v} m is not a whole number of particle spacings ({dx} m gives {n:.4}): choose a spacing that divides it"
+                    ),
+                );
+            }
+        }
+        let cells = (self.tank.width / dx).round() * (self.tank.height / dx).round();
+        if cells > MAX_LATTICE_CELLS {
+            return err(
+                "particles.spacing",
+                format!(
+                    "{dx} m gives {cells:.0} lattice sites in the tank, more than the limit {MAX_LATTICE_CELLS:.0}"
+                ),
+            );
+        }
+        let s = &self.scheme;
+        if !(s.h_over_dx.is_finite() && s.h_over_dx >= 1.0 && s.h_over_dx <= 4.0) {
+            return err(
+                "scheme.h_over_dx",
+                format!(
+                    "{} is not allowed: h must be between 1 and 4 particle spacings (the paper's 2.6 dx support is 1.3)",
+                    s.h_over_dx
+                ),
+            );
+        }
+        let layers_needed = (2.0 * s.h_over_dx - 1e-9).ceil() as u32;
+        if self.tank.wall_layers < layers_needed {
+            return err(
+                "tank.wall_layers",
+                format!(
+                    "{} layers are too few: the support radius 2h = {:.2} dx needs at least {layers_needed}",
+                    self.tank.wall_layers,
+                    2.0 * s.h_over_dx
+                ),
+            );
+        }
+        if self.tank.wall_layers > 8 {
+            return err("tank.wall_layers", format!("{} is not allowed: at most 8 layers", self.tank.wall_layers));
+        }
+        if !(s.alpha_pi.is_finite() && s.alpha_pi >= 0.0) {
+            return err("scheme.alpha_pi", format!("{} is not allowed: must be ≥ 0", s.alpha_pi));
+        }
+        if !(s.beta_pi.is_finite() && s.beta_pi >= 0.0) {
+            return err("scheme.beta_pi", format!("{} is not allowed: must be ≥ 0", s.beta_pi));
+        }
+        if !(s.eta.is_finite() && s.eta >= 0.0) {
+            return err("scheme.eta", format!("{} is not allowed: must be ≥ 0", s.eta));
+        }
+        pos("scheme.phi_factor", s.phi_factor, "φ/h")?;
+        pos("scheme.b", s.b, "the EOS coefficient B (Pa)")?;
+        if !(1..=15).contains(&s.gamma) {
+            return err("scheme.gamma", format!("{} is not allowed: γ must be an integer from 1 to 15", s.gamma));
+        }
+        if !(s.free_surface_beta.is_finite() && s.free_surface_beta > 0.0 && s.free_surface_beta <= 1.0) {
+            return err(
+                "scheme.free_surface_beta",
+                format!("{} is not allowed: β must lie in (0, 1]", s.free_surface_beta),
+            );
+        }
+        let t = &self.time;
+        match t.dt {
+            TimeStep::Fixed(dt) => pos("time.dt", dt, "the time step (s)")?,
+            TimeStep::Rule(TimeStepRule::Cfl) => {
+                if !(t.cfl.is_finite() && t.cfl > 0.0 && t.cfl <= 1.0) {
+                    return err("time.cfl", format!("{} is not allowed: the Courant number must lie in (0, 1]", t.cfl));
+                }
+            }
+        }
+        pos("time.end", t.end, "the end time (s)")?;
+        if !(t.settling.is_finite() && t.settling >= 0.0) {
+            return err("time.settling", format!("{} is not allowed: must be ≥ 0 s", t.settling));
+        }
+        if !(t.gravity_ramp.is_finite() && t.gravity_ramp >= 0.0 && t.gravity_ramp <= t.settling.max(0.0)) {
+            return err(
+                "time.gravity_ramp",
+                format!(
+                    "{} is not allowed: must be ≥ 0 s and end within the settling time ({} s)",
+                    t.gravity_ramp, t.settling
+                ),
+            );
+        }
+        let dt = self.dt();
+        let steps = (t.end / dt).round();
+        if steps > MAX_STEPS {
+            return err(
+                "time.end",
+                format!("{} s at dt = {dt} s is {steps:.0} steps, more than the limit {MAX_STEPS:.0}", t.end),
+            );
+        }
+        let e = &self.excitation;
+        match e.kind {
+            // Amplitude and frequency may stay in the file: `--set excitation.kind=none` then
+            // switches the shaking off without editing it.
+            ExcitationKind::None => {}
+            ExcitationKind::Sinusoid => {
+                let a = e.amplitude.ok_or((
+                    "excitation.amplitude".to_string(),
+                    "is required for kind = \"sinusoid\" (m)".to_string(),
+                ))?;
+                let w = e.omega.ok_or((
+                    "excitation.omega".to_string(),
+                    "is required for kind = \"sinusoid\" (rad/s)".to_string(),
+                ))?;
+                if !a.is_finite() {
+                    return err("excitation.amplitude", format!("{a} is not allowed: must be finite (m)"));
+                }
+                pos("excitation.omega", w, "the angular frequency (rad/s)")?;
+                if t.settling >= t.end {
+                    return err(
+                        "time.settling",
+                        format!(
+                            "the excitation starts at {} s, not before the end time {} s: it would never act",
+                            t.settling, t.end
+                        ),
+                    );
+                }
+            }
+        }
+        let o = &self.output;
+        if o.directory.trim().is_empty() {
+            return err("output.directory", "must not be empty".into());
+        }
+        pos("output.timeseries_interval", o.timeseries_interval, "the output interval (s)")?;
+        if o.timeseries_interval < dt * (1.0 - 1e-9) {
+            return err(
+                "output.timeseries_interval",
+                format!("{} s is shorter than one time step ({dt} s)", o.timeseries_interval),
+            );
+        }
+        if !(o.snapshot_interval.is_finite() && o.snapshot_interval >= 0.0) {
+            return err(
+                "output.snapshot_interval",
+                format!("{} is not allowed: must be ≥ 0 s (0: no snapshots)", o.snapshot_interval),
+            );
+        }
+        if o.snapshot_interval > 0.0 && o.snapshot_interval < dt * (1.0 - 1e-9) {
+            return err(
+                "output.snapshot_interval",
+                format!("{} s is shorter than one time step ({dt} s)", o.snapshot_interval),
+            );
+        }
+        if !(o.pressure_smoothing.is_finite() && (0.0..=1.0).contains(&o.pressure_smoothing)) {
+            return err(
+                "output.pressure_smoothing",
+                format!("{} is not allowed: ε must lie in [0, 1]", o.pressure_smoothing),
+            );
+        }
+        if o.time_window > 10_000 {
+            return err("output.time_window", format!("{} is not allowed: at most 10000 steps", o.time_window));
+        }
+        if o.wave_strip < 1 || (o.wave_strip as f64) * dx * 2.0 > self.tank.width {
+            return err(
+                "output.wave_strip",
+                format!("{} is not allowed: from 1 spacing to half the tank width", o.wave_strip),
+            );
+        }
+        Ok(())
+    }
+
+    /// The speed of sound that bounds the time step, c₀ = √(γB/ρ0).
+    pub fn acoustic_speed(&self) -> f64 {
+        (self.scheme.gamma as f64 * self.scheme.b / self.fluid.density).sqrt()
+    }
+
+    /// Smoothing length h = h_over_dx · dx.
+    pub fn h(&self) -> f64 {
+        self.scheme.h_over_dx * self.particles.spacing
+    }
+
+    /// The resolved time step.
+    pub fn dt(&self) -> f64 {
+        match self.time.dt {
+            TimeStep::Fixed(dt) => dt,
+            TimeStep::Rule(TimeStepRule::Cfl) => self.time.cfl * self.h() / self.acoustic_speed(),
+        }
+    }
+
+    /// Acoustic Courant number c₀ dt / h.
+    pub fn acoustic_cfl(&self) -> f64 {
+        self.acoustic_speed() * self.dt() / self.h()
+    }
+
+    /// Number of steps to reach the end time.
+    pub fn steps(&self) -> u64 {
+        (self.time.end / self.dt()).round() as u64
+    }
+
+    /// Steps between two rows of the time series (at least 1).
+    pub fn output_every(&self) -> u64 {
+        ((self.output.timeseries_interval / self.dt()).round() as u64).max(1)
+    }
+
+    /// Steps between two snapshots; None when snapshots are off.
+    pub fn snapshot_every(&self) -> Option<u64> {
+        if self.output.snapshot_interval > 0.0 {
+            Some(((self.output.snapshot_interval / self.dt()).round() as u64).max(1))
+        } else {
+            None
+        }
+    }
+}
+
+/// Upper bound on lattice sites in a tank: a small file must not ask for a huge allocation.
+pub const MAX_LATTICE_CELLS: f64 = 64.0e6;
+/// Upper bound on the number of steps of one run.
+pub const MAX_STEPS: f64 = 1.0e9;
+
+impl LoadedCase {
+    /// An error about `field`, pointing at its line when the file writes it.
+    pub fn error(&self, field: &str, message: String) -> CaseError {
+        let set_by_override = self.overrides.iter().any(|o| o.split('=').next().map(str::trim) == Some(field));
+        if set_by_override {
+            return CaseError {
+                file: format!("{} (value from --set)", self.file),
+                line: None,
+                field: field.into(),
+                message,
+            };
+        }
+        CaseError { file: self.file.clone(), line: line_of_key(&self.text, field), field: field.into(), message }
+    }
+}
+
+/// Turns a toml error into a CaseError with its line and, where it can be told, the field path.
+fn toml_error(file: &str, text: &str, e: &toml::de::Error) -> CaseError {
+    let line = e.span().map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
+    let msg = e.message().to_string();
+    // "missing field `x`" / "unknown field `x`": prefix the table the span lies in.
+    let key = msg.split('`').nth(1).unwrap_or("");
+    let table = line.map(|l| table_at_line(text, l)).unwrap_or_default();
+    let field = if (msg.starts_with("missing field") || msg.starts_with("unknown field")) && !key.is_empty() {
+        if table.is_empty() { key.to_string() } else { format!("{table}.{key}") }
+    } else {
+        line.and_then(|l| key_at_line(text, l))
+            .map(|k| if table.is_empty() { k } else { format!("{table}.{k}") })
+            .unwrap_or_default()
+    };
+    let message = if msg.starts_with("unknown field") {
+        format!("{msg} (unknown keys are rejected; see docs/case-format.md)")
+    } else {
+        msg
+    };
+    CaseError { file: file.to_string(), line, field, message }
+}
+
+/// The `[table]` header in force at a 1-based line.
+fn table_at_line(text: &str, line: usize) -> String {
+    let mut table = String::new();
+    for l in text.lines().take(line) {
+        let t = l.trim();
+        if t.starts_with('[')
+            && !t.starts_with("[[")
+            && let Some(end) = t.find(']')
+        {
+            table = t[1..end].trim().to_string();
+        }
+    }
+    table
+}
+
+/// The key written at a 1-based line, if it is a `key = value` line.
+fn key_at_line(text: &str, line: usize) -> Option<String> {
+    let l = text.lines().nth(line.checked_sub(1)?)?;
+    let (k, _) = l.split_once('=')?;
+    let k = k.trim();
+    (!k.is_empty() && !k.starts_with('#')).then(|| k.to_string())
+}
+
+/// The 1-based line on which a dotted key (`table.key` or a top-level `key`) is written.
+pub fn line_of_key(text: &str, dotted: &str) -> Option<usize> {
+    let (table, key) = match dotted.rsplit_once('.') {
+        Some((t, k)) => (t, k),
+        None => ("", dotted),
+    };
+    let mut current = String::new();
+    let mut header_line = None;
+    for (i, l) in text.lines().enumerate() {
+        let t = l.trim();
+        if t.starts_with('[') {
+            if let Some(end) = t.find(']') {
+                current = t[1..end].trim().to_string();
+                if current == table {
+                    header_line = Some(i + 1);
+                }
+            }
+            continue;
+        }
+        if current == table
+            && let Some((k, _)) = t.split_once('=')
+            && k.trim().trim_matches('"') == key
+        {
+            return Some(i + 1);
+        }
+    }
+    header_line
+}
+
+/// Applies one `a.b.c=VALUE` override to a TOML table. VALUE is read as a TOML value, or as a
+/// string when it is not one (so `--set output.directory=runs/x` works unquoted).
+fn apply_override(table: &mut toml::Table, spec: &str) -> Result<(), (String, String)> {
+    let (key, value) = spec
+        .split_once('=')
+        .ok_or_else(|| (String::new(), "an override must look like KEY=VALUE, e.g. time.end=3.0".to_string()))?;
+    let key = key.trim();
+    let value = value.trim();
+    if key.is_empty() {
+        return Err((String::new(), "the key before `=` is empty".into()));
+    }
+    let parsed: toml::Value = match toml::from_str::<toml::Table>(&format!("v = {value}")) {
+        Ok(mut t) => t.remove("v").expect("the key just written"),
+        Err(_) => toml::Value::String(value.to_string()),
+    };
+    let parts: Vec<&str> = key.split('.').collect();
+    let mut cur = table;
+    for p in &parts[..parts.len() - 1] {
+        let entry = cur.entry(p.to_string()).or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        cur = entry
+            .as_table_mut()
+            .ok_or_else(|| (key.to_string(), format!("`{p}` is a value, not a table, so `{key}` cannot be set")))?;
+    }
+    cur.insert(parts[parts.len() - 1].to_string(), parsed);
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PAPER: &str = include_str!("../cases/ono2007-sloshing.toml");
+
+    #[test]
+    fn paper_case_loads() {
+        let c = Case::from_text("paper", PAPER, &[]).unwrap().case;
+        assert_eq!(c.tank.width, 1.0);
+        assert_eq!(c.fluid.depth, 0.5);
+        assert_eq!(c.particles.spacing, 0.02);
+        assert!((c.h() - 0.026).abs() < 1e-12);
+    }
+
+    #[test]
+    fn override_changes_value_and_is_validated() {
+        let c = Case::from_text("paper", PAPER, &["time.end=3.0".into()]).unwrap().case;
+        assert_eq!(c.time.end, 3.0);
+        let e = Case::from_text("paper", PAPER, &["particles.spacing=-1".into()]).unwrap_err();
+        assert_eq!(e.field, "particles.spacing");
+        let e = Case::from_text("paper", PAPER, &["tank.colour=3".into()]).unwrap_err();
+        assert!(e.message.contains("unknown field"), "{e}");
+    }
+
+    #[test]
+    fn line_numbers_point_at_the_key() {
+        let l = line_of_key(PAPER, "particles.spacing").unwrap();
+        assert!(PAPER.lines().nth(l - 1).unwrap().trim_start().starts_with("spacing"));
+    }
+}

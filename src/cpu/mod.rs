@@ -1,0 +1,158 @@
+//! The CPU backend: one Rust twin per GPU pass (same name, inputs, outputs, loop order and
+//! arithmetic order), run in the order of DESIGN.md §3 over structure-of-arrays state that is
+//! reordered into cell order every step. Parallel over particles with rayon; every value a
+//! particle gets depends only on its neighbours in a fixed order, so the result does not depend
+//! on the thread count.
+
+pub mod cell_sort;
+pub mod density;
+pub mod force;
+pub mod grid_count;
+pub mod grid_scan;
+pub mod grid_scatter;
+pub mod leapfrog;
+pub mod neighbours;
+pub mod probes;
+pub mod reorder;
+pub mod surface_eos_strain;
+
+pub use cell_sort::cell_sort;
+pub use density::density;
+pub use force::force;
+pub use grid_count::{OutsideGrid, grid_count};
+pub use grid_scan::grid_scan;
+pub use grid_scatter::grid_scatter;
+pub use leapfrog::leapfrog;
+pub use probes::{ProbeLayout, StepProbes, probes};
+pub use reorder::reorder;
+pub use surface_eos_strain::surface_eos_strain;
+
+use crate::params::SimParams;
+
+/// Particle state and per-step work arrays, all allocated once.
+#[derive(Clone, Debug)]
+pub struct CpuState {
+    // State carried from step to step, in cell order.
+    pub pos: Vec<[f32; 2]>,
+    /// v_{n−½} (leap-frog half-step velocity)
+    pub vel: Vec<[f32; 2]>,
+    /// vₙ predicted for the viscous terms
+    pub vpred: Vec<[f32; 2]>,
+    pub kind: Vec<u32>,
+    pub id: Vec<u32>,
+    // Derived each step.
+    pub cell: Vec<u32>,
+    pub cell_count: Vec<u32>,
+    pub cell_start: Vec<u32>,
+    pub cursor: Vec<u32>,
+    pub sorted: Vec<u32>,
+    pub index_of_id: Vec<u32>,
+    pub rho_sum: Vec<f32>,
+    pub rho: Vec<f32>,
+    /// (σxx, σyy, σxy, p)
+    pub stress: Vec<[f32; 4]>,
+    pub acc: Vec<[f32; 2]>,
+    // Scratch for reorder.
+    scratch2: Vec<[f32; 2]>,
+    scratch1: Vec<u32>,
+}
+
+/// The CPU solver: state plus parameters, stepping in the pass order of the GPU.
+#[derive(Clone, Debug)]
+pub struct CpuSolver {
+    pub params: SimParams,
+    pub state: CpuState,
+    /// True until the first leap-frog step (which kicks by dt/2).
+    pub first_step: bool,
+}
+
+impl CpuSolver {
+    /// Particles in id order (`pos[i]` is particle i).
+    pub fn new(params: SimParams, pos: Vec<[f32; 2]>, vel: Vec<[f32; 2]>, kind: Vec<u32>) -> Self {
+        let n = pos.len();
+        assert_eq!(vel.len(), n);
+        assert_eq!(kind.len(), n);
+        let nc = params.grid().n_cells();
+        let state = CpuState {
+            vpred: vel.clone(),
+            pos,
+            vel,
+            kind,
+            id: (0..n as u32).collect(),
+            cell: vec![0; n],
+            cell_count: vec![0; nc],
+            cell_start: vec![0; nc + 1],
+            cursor: vec![0; nc],
+            sorted: vec![0; n],
+            index_of_id: (0..n as u32).collect(),
+            rho_sum: vec![0.0; n],
+            rho: vec![0.0; n],
+            stress: vec![[0.0; 4]; n],
+            acc: vec![[0.0; 2]; n],
+            scratch2: vec![[0.0; 2]; n],
+            scratch1: vec![0; n],
+        };
+        CpuSolver { params, state, first_step: true }
+    }
+
+    /// Bins, sorts and reorders the particles, then computes densities, stresses and
+    /// accelerations at the current positions, with body force `body` (m/s²).
+    pub fn compute(&mut self, body: [f32; 2]) -> Result<(), OutsideGrid> {
+        let p = &self.params;
+        let s = &mut self.state;
+        grid_count(p, &s.pos, &mut s.cell, &mut s.cell_count)
+            .map_err(|e| OutsideGrid { index: s.id[e.index] as usize, ..e })?;
+        grid_scan(&s.cell_count, &mut s.cell_start);
+        grid_scatter(&s.cell, &s.cell_start, &mut s.cursor, &mut s.sorted);
+        cell_sort(&s.cell_start, &s.id, &mut s.sorted);
+        for arr in [&mut s.pos, &mut s.vel, &mut s.vpred] {
+            reorder(&s.sorted, arr, &mut s.scratch2);
+            std::mem::swap(arr, &mut s.scratch2);
+        }
+        for arr in [&mut s.kind, &mut s.id] {
+            reorder(&s.sorted, arr, &mut s.scratch1);
+            std::mem::swap(arr, &mut s.scratch1);
+        }
+        for (k, &i) in s.id.iter().enumerate() {
+            s.index_of_id[i as usize] = k as u32;
+        }
+        density(p, &s.cell_start, &s.pos, &mut s.rho_sum);
+        surface_eos_strain(p, &s.cell_start, &s.pos, &s.vpred, &s.rho_sum, &mut s.rho, &mut s.stress);
+        force(p, &s.cell_start, &s.pos, &s.vpred, &s.kind, &s.rho, &s.stress, body, &mut s.acc);
+        Ok(())
+    }
+
+    /// The probes of the state last computed.
+    pub fn probe(&self, layout: &ProbeLayout, out: &mut StepProbes) {
+        let s = &self.state;
+        probes(
+            &self.params,
+            layout,
+            &s.cell_start,
+            &s.index_of_id,
+            &s.pos,
+            &s.vpred,
+            &s.kind,
+            &s.id,
+            &s.rho,
+            &s.stress,
+            out,
+        );
+    }
+
+    /// Advances positions and velocities by one leap-frog step with the accelerations last computed.
+    pub fn advance(&mut self) {
+        let s = &mut self.state;
+        leapfrog(&self.params, self.first_step, &s.kind, &s.acc, &mut s.pos, &mut s.vel, &mut s.vpred);
+        self.first_step = false;
+    }
+
+    /// A copy of one per-particle array in id order.
+    pub fn by_id<T: Copy + Default>(&self, arr: &[T]) -> Vec<T> {
+        let mut out = vec![T::default(); arr.len()];
+        for (k, &i) in self.state.id.iter().enumerate() {
+            out[i as usize] = arr[k];
+        }
+        out
+    }
+}

@@ -1,0 +1,19 @@
+//! sloshsph: SPH for seismic sloshing in liquid-storage tanks (Ono, Iwamoto & Scawthorn 2007),
+//! with wall loads compared against Housner (1957).
+//!
+//! Module map (DESIGN.md §3): `case` (schema, overrides, validation) → `setup` (particles) →
+//! `params` (the POD struct every pass reads) → `cpu` (one twin per GPU pass) → `simulation`
+//! (stepping) → `probes` (what the paper measures) → `theory` (Housner, hydrostatics) →
+//! `output` and `run` (files).
+
+pub mod case;
+pub mod cpu;
+pub mod excitation;
+pub mod kernel;
+pub mod output;
+pub mod params;
+pub mod probes;
+pub mod run;
+pub mod setup;
+pub mod simulation;
+pub mod theory;

@@ -1,0 +1,94 @@
+//! The `sloshsph` command line.
+
+use clap::{Parser, Subcommand, ValueEnum};
+use sloshsph::case::Case;
+use sloshsph::run::{RunError, RunOptions, run_case};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "sloshsph",
+    version,
+    about = "SPH sloshing in liquid-storage tanks, with wall loads against Housner (1957)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Backend {
+    /// The CPU backend (parallel over particles).
+    Cpu,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a case file and write its outputs.
+    Run {
+        /// The case file (TOML).
+        case: PathBuf,
+        /// Output directory (default: the case's output.directory).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[arg(long, value_enum, default_value = "cpu")]
+        backend: Backend,
+        /// Override a case field: --set time.end=3.0 (repeatable; same validation as the file).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Worker threads for the CPU backend (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Replace the run files in a non-empty output directory.
+        #[arg(long)]
+        force: bool,
+        /// Print nothing but errors.
+        #[arg(long)]
+        quiet: bool,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Run { case, out, backend: Backend::Cpu, set, threads, force, quiet } => {
+            let loaded = match Case::load(&case, &set) {
+                Ok(l) => l,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let threads = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+            if threads == 0 {
+                eprintln!("error: --threads must be at least 1");
+                return ExitCode::from(2);
+            }
+            let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+                Ok(p) => p,
+                Err(e) => {
+                    eprintln!("error: cannot start {threads} threads: {e}");
+                    return ExitCode::from(1);
+                }
+            };
+            let out_dir = out.unwrap_or_else(|| PathBuf::from(&loaded.case.output.directory));
+            let opts = RunOptions { out_dir, force, quiet, threads };
+            match pool.install(|| run_case(&loaded, &opts)) {
+                Ok(s) if s.status == "completed" => ExitCode::SUCCESS,
+                Ok(s) => {
+                    eprintln!("error: {}", s.message.unwrap_or_default());
+                    ExitCode::from(1)
+                }
+                Err(e @ RunError::OutputDir(_)) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(2)
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(1)
+                }
+            }
+        }
+    }
+}

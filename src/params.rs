@@ -1,0 +1,148 @@
+//! Parameters shared by every pass, as one `#[repr(C)]` plain-old-data struct.
+//!
+//! The GPU passes will read the same bytes as a uniform buffer (`shaders/prelude.wgsl`), so
+//! every field is a 4-byte scalar and the struct is padded to a multiple of 16 bytes.
+
+use crate::case::{Case, NegativePressure};
+use crate::kernel::CubicSpline;
+use bytemuck::{Pod, Zeroable};
+
+pub const KIND_FLUID: u32 = 0;
+pub const KIND_WALL: u32 = 1;
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct SimParams {
+    pub n_particles: u32,
+    pub grid_nx: u32,
+    pub grid_ny: u32,
+    /// 1 when negative pressures are clamped to zero.
+    pub clamp_negative: u32,
+
+    pub grid_origin_x: f32,
+    pub grid_origin_y: f32,
+    /// 1 / cell size
+    pub inv_cell: f32,
+    /// particle mass m = ρ0 dx² (per unit width)
+    pub mass: f32,
+
+    pub h: f32,
+    pub inv_h: f32,
+    pub sigma: f32,
+    pub grad_sigma: f32,
+
+    pub support2: f32,
+    pub rho0: f32,
+    pub inv_rho0: f32,
+    pub eos_b: f32,
+
+    pub gamma: u32,
+    pub fs_beta: f32,
+    pub viscosity: f32,
+    pub alpha_pi: f32,
+
+    pub beta_pi: f32,
+    /// c of eq (17), used only by Π
+    pub c_pi: f32,
+    /// φ² of eq (11)
+    pub phi2: f32,
+    pub dt: f32,
+
+    pub gravity: f32,
+    pub _pad0: u32,
+    pub _pad1: u32,
+    pub _pad2: u32,
+}
+
+/// The uniform grid the counting sort bins particles into (fixed for a run).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GridGeometry {
+    pub origin: [f32; 2],
+    pub cell: f32,
+    pub nx: u32,
+    pub ny: u32,
+}
+
+impl GridGeometry {
+    /// A grid over [lo, hi] with cells of at least `min_cell`.
+    pub fn covering(lo: [f64; 2], hi: [f64; 2], min_cell: f64) -> Self {
+        // A hair above the support radius so that f32 rounding of cell indices can never hide a
+        // neighbour two cells away.
+        let cell = min_cell * (1.0 + 1e-4);
+        let nx = ((hi[0] - lo[0]) / cell).ceil().max(1.0) as u32;
+        let ny = ((hi[1] - lo[1]) / cell).ceil().max(1.0) as u32;
+        GridGeometry { origin: [lo[0] as f32, lo[1] as f32], cell: cell as f32, nx, ny }
+    }
+
+    pub fn n_cells(&self) -> usize {
+        self.nx as usize * self.ny as usize
+    }
+}
+
+impl SimParams {
+    pub fn new(case: &Case, grid: &GridGeometry, n_particles: usize) -> Self {
+        let dx = case.particles.spacing;
+        let rho0 = case.fluid.density;
+        let kernel = CubicSpline::new(case.h() as f32);
+        let h = case.h();
+        let c_pi = case.scheme.eta * (200.0 * case.gravity * case.fluid.depth).sqrt();
+        SimParams {
+            n_particles: n_particles as u32,
+            grid_nx: grid.nx,
+            grid_ny: grid.ny,
+            clamp_negative: (case.scheme.negative_pressure == NegativePressure::Clamp) as u32,
+            grid_origin_x: grid.origin[0],
+            grid_origin_y: grid.origin[1],
+            inv_cell: 1.0 / grid.cell,
+            mass: (rho0 * dx * dx) as f32,
+            h: kernel.h,
+            inv_h: kernel.inv_h,
+            sigma: kernel.sigma,
+            grad_sigma: kernel.grad_sigma,
+            support2: kernel.support2,
+            rho0: rho0 as f32,
+            inv_rho0: (1.0 / rho0) as f32,
+            eos_b: case.scheme.b as f32,
+            gamma: case.scheme.gamma,
+            fs_beta: case.scheme.free_surface_beta as f32,
+            viscosity: case.fluid.viscosity as f32,
+            alpha_pi: case.scheme.alpha_pi as f32,
+            beta_pi: case.scheme.beta_pi as f32,
+            c_pi: c_pi as f32,
+            phi2: ((case.scheme.phi_factor * h) * (case.scheme.phi_factor * h)) as f32,
+            dt: case.dt() as f32,
+            gravity: case.gravity as f32,
+            _pad0: 0,
+            _pad1: 0,
+            _pad2: 0,
+        }
+    }
+
+    pub fn kernel(&self) -> CubicSpline {
+        CubicSpline {
+            h: self.h,
+            inv_h: self.inv_h,
+            sigma: self.sigma,
+            grad_sigma: self.grad_sigma,
+            support2: self.support2,
+        }
+    }
+
+    pub fn grid(&self) -> GridGeometry {
+        GridGeometry {
+            origin: [self.grid_origin_x, self.grid_origin_y],
+            cell: 1.0 / self.inv_cell,
+            nx: self.grid_nx,
+            ny: self.grid_ny,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn params_are_16_byte_aligned() {
+        assert_eq!(std::mem::size_of::<SimParams>() % 16, 0);
+    }
+}

@@ -1,0 +1,275 @@
+//! `sloshsph run`: a case from start to end with every output of the README.
+
+use crate::case::LoadedCase;
+use crate::output::{self, CsvOut, SnapshotParticle, TimeseriesRow, WallPressureRow};
+use crate::probes::{Surface, TimeWindow};
+use crate::simulation::Simulation;
+use crate::theory::Side;
+use serde::Serialize;
+use std::collections::VecDeque;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+pub struct RunOptions {
+    pub out_dir: PathBuf,
+    pub force: bool,
+    pub quiet: bool,
+    pub threads: usize,
+}
+
+/// What `summary.json` holds.
+#[derive(Serialize)]
+pub struct Summary {
+    pub case_file: String,
+    pub overrides: Vec<String>,
+    pub case: crate::case::Case,
+    pub backend: String,
+    pub threads: usize,
+    pub resolved: Resolved,
+    pub counts: Counts,
+    pub steps_planned: u64,
+    pub steps_done: u64,
+    pub t_end: f64,
+    pub wall_seconds: f64,
+    pub particle_steps_per_second: f64,
+    pub status: String,
+    pub message: Option<String>,
+}
+
+#[derive(Serialize)]
+pub struct Resolved {
+    pub h: f64,
+    pub support_radius: f64,
+    pub dt: f64,
+    pub acoustic_speed: f64,
+    pub acoustic_cfl: f64,
+    pub artificial_sound_speed: f64,
+    pub particle_mass: f64,
+    pub grid_cells: [u32; 2],
+    pub grid_cell_size: f64,
+    pub housner_convective_omega: f64,
+}
+
+#[derive(Serialize)]
+pub struct Counts {
+    pub fluid: usize,
+    pub wall: usize,
+    pub total: usize,
+}
+
+/// An output step waiting for the later half of its time window.
+struct Pending {
+    step: u64,
+    t: f64,
+    a_x: f64,
+    surface: Surface,
+    kinetic_energy: f64,
+}
+
+/// Why `run_case` stopped without a summary.
+#[derive(Debug)]
+pub enum RunError {
+    /// The output directory was refused (non-empty without --force, or not usable): bad input.
+    OutputDir(String),
+    /// Writing an output failed.
+    Io(String),
+}
+
+impl std::fmt::Display for RunError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RunError::OutputDir(m) | RunError::Io(m) => f.write_str(m),
+        }
+    }
+}
+
+impl From<String> for RunError {
+    fn from(m: String) -> Self {
+        RunError::Io(m)
+    }
+}
+
+/// Runs the case; returns the summary (also written). A run that fails midway (a particle
+/// leaves the domain) returns its summary with status "failed" and keeps all it recorded.
+pub fn run_case(loaded: &LoadedCase, opts: &RunOptions) -> Result<Summary, RunError> {
+    let case = &loaded.case;
+    output::prepare_dir(&opts.out_dir, opts.force).map_err(RunError::OutputDir)?;
+    let mut sim = Simulation::new(case);
+    let say = |s: String| {
+        if !opts.quiet {
+            eprintln!("{s}");
+        }
+    };
+    let p = sim.solver.params;
+    let grid = p.grid();
+    let resolved = Resolved {
+        h: case.h(),
+        support_radius: 2.0 * case.h(),
+        dt: case.dt(),
+        acoustic_speed: case.acoustic_speed(),
+        acoustic_cfl: case.acoustic_cfl(),
+        artificial_sound_speed: p.c_pi as f64,
+        particle_mass: p.mass as f64,
+        grid_cells: [grid.nx, grid.ny],
+        grid_cell_size: grid.cell as f64,
+        housner_convective_omega: sim.housner.convective_omega2().sqrt(),
+    };
+    let steps = case.steps();
+    say(format!(
+        "case {} ({}): {} fluid + {} wall = {} particles, h = {:.4} m, dt = {:.3e} s, {} steps, acoustic CFL c0·dt/h = {:.3} (c0 = {:.2} m/s), backend cpu ({} threads)",
+        case.name,
+        loaded.file,
+        sim.n_fluid,
+        sim.n_wall,
+        sim.n_fluid + sim.n_wall,
+        case.h(),
+        case.dt(),
+        steps,
+        resolved.acoustic_cfl,
+        resolved.acoustic_speed,
+        opts.threads
+    ));
+
+    let mut ts = CsvOut::create(opts.out_dir.join("timeseries.csv"))?;
+    let mut wp = CsvOut::create(opts.out_dir.join("wall_pressure.csv"))?;
+    let every = case.output_every();
+    let snap_every = case.snapshot_every();
+    let mut window = TimeWindow::new(case.output.time_window);
+    let mut pending: VecDeque<Pending> = VecDeque::new();
+    let dx = case.particles.spacing;
+    let n_left = sim.wall_probes.left.len();
+    let n_right = sim.wall_probes.right.len();
+    let wall_y: Vec<f64> = {
+        let pos = &sim.solver.state.pos; // id order before the first step
+        sim.wall_probes.left.iter().chain(&sim.wall_probes.right).map(|&i| pos[i as usize][1] as f64).collect()
+    };
+    let mass = sim.fluid_mass();
+    let started = Instant::now();
+    let mut last_report = Instant::now();
+    let mut failure: Option<String> = None;
+
+    let emit =
+        |pd: &Pending, window: &TimeWindow, ts: &mut CsvOut, wp: &mut CsvOut, sim: &Simulation| -> Result<(), String> {
+            let pw = window.mean(pd.step);
+            let load = |r: std::ops::Range<usize>| pw[r].iter().sum::<f64>() * dx;
+            let hs = &sim.housner;
+            let slope = pd.surface.slope;
+            ts.row(&TimeseriesRow {
+                step: pd.step,
+                t: pd.t,
+                a_x: pd.a_x,
+                eta_left: pd.surface.eta_left,
+                eta_right: pd.surface.eta_right,
+                theta: slope,
+                force_left: load(0..n_left),
+                force_right: load(n_left..n_left + n_right),
+                force_roof: load(n_left + n_right..pw.len()),
+                housner_force_left: hs.wall_force(pd.a_x, slope, Side::Left),
+                housner_force_right: hs.wall_force(pd.a_x, slope, Side::Right),
+                kinetic_energy: pd.kinetic_energy,
+                mass,
+            })?;
+            for (k, &y) in wall_y.iter().enumerate() {
+                let side = if k < n_left { Side::Left } else { Side::Right };
+                let xc = side.sign() * hs.half_width;
+                wp.row(&WallPressureRow {
+                    step: pd.step,
+                    t: pd.t,
+                    wall: if k < n_left { "left" } else { "right" },
+                    y,
+                    p: pw[k],
+                    p_housner: hs.total(pd.a_x, slope, xc, y),
+                })?;
+            }
+            ts.flush()?;
+            wp.flush()
+        };
+
+    for n in 0..steps {
+        if let Err(e) = sim.compute() {
+            failure = Some(e.to_string());
+            break;
+        }
+        window.push(n, &sim.probes);
+        if n % every == 0 {
+            pending.push_back(Pending {
+                step: n,
+                t: sim.time(),
+                a_x: sim.body_x(),
+                surface: sim.columns.surface(&sim.probes.column_top),
+                kinetic_energy: sim.probes.kinetic_energy,
+            });
+        }
+        while pending.front().is_some_and(|pd| window.ready(pd.step, n)) {
+            let pd = pending.pop_front().expect("just checked");
+            emit(&pd, &window, &mut ts, &mut wp, &sim)?;
+        }
+        if snap_every.is_some_and(|k| n % k == 0) {
+            write_snapshot(&sim, &opts.out_dir, n)?;
+        }
+        sim.advance();
+        if !opts.quiet && (last_report.elapsed().as_secs_f64() > 2.0 || n + 1 == steps) {
+            last_report = Instant::now();
+            let el = started.elapsed().as_secs_f64();
+            let rate = (n + 1) as f64 / el;
+            eprintln!(
+                "  t = {:7.3} s  step {:>8}/{}  {:5.1}%  {:8.0} steps/s  ETA {:6.1} s",
+                sim.time(),
+                n + 1,
+                steps,
+                100.0 * (n + 1) as f64 / steps as f64,
+                rate,
+                (steps - n - 1) as f64 / rate
+            );
+        }
+    }
+    // The last output steps get the part of their window that exists.
+    while let Some(pd) = pending.pop_front() {
+        emit(&pd, &window, &mut ts, &mut wp, &sim)?;
+    }
+    let wall = started.elapsed().as_secs_f64();
+    let summary = Summary {
+        case_file: loaded.file.clone(),
+        overrides: loaded.overrides.clone(),
+        case: case.clone(),
+        backend: "cpu".into(),
+        threads: opts.threads,
+        resolved,
+        counts: Counts { fluid: sim.n_fluid, wall: sim.n_wall, total: sim.n_fluid + sim.n_wall },
+        steps_planned: steps,
+        steps_done: sim.step,
+        t_end: sim.time(),
+        wall_seconds: wall,
+        particle_steps_per_second: (sim.step as f64 * (sim.n_fluid + sim.n_wall) as f64) / wall.max(1e-9),
+        status: if failure.is_some() { "failed".into() } else { "completed".into() },
+        message: failure,
+    };
+    output::write_json(&opts.out_dir.join("summary.json"), &summary)?;
+    say(format!(
+        "{} {} steps in {:.1} s ({:.2e} particle-steps/s); outputs in {}",
+        summary.status,
+        summary.steps_done,
+        wall,
+        summary.particle_steps_per_second,
+        opts.out_dir.display()
+    ));
+    Ok(summary)
+}
+
+fn write_snapshot(sim: &Simulation, dir: &Path, step: u64) -> Result<(), String> {
+    let s = &sim.solver.state;
+    let mut parts: Vec<SnapshotParticle> = (0..s.pos.len())
+        .map(|k| SnapshotParticle {
+            id: s.id[k],
+            x: s.pos[k][0],
+            y: s.pos[k][1],
+            vx: s.vpred[k][0],
+            vy: s.vpred[k][1],
+            rho: s.rho[k],
+            p: s.stress[k][3],
+            kind: s.kind[k],
+        })
+        .collect();
+    parts.sort_by_key(|q| q.id);
+    output::write_snapshot(dir, step, &parts).map(|_| ())
+}

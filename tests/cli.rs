@@ -1,0 +1,151 @@
+//! The command line: a short run writes every output; bad input fails clearly and loses nothing.
+
+use std::path::Path;
+use std::process::Command;
+
+mod common;
+
+fn sloshsph() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_sloshsph"))
+}
+
+fn header(path: &Path) -> Vec<String> {
+    let text = std::fs::read_to_string(path).unwrap();
+    text.lines().next().unwrap().split(',').map(str::to_string).collect()
+}
+
+#[test]
+fn short_run_writes_every_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let st = sloshsph()
+        .args(["run", "cases/ono2007-sloshing.toml", "--backend", "cpu", "--quiet", "--out"])
+        .arg(&out)
+        .args(["--set", "time.end=0.3", "--set", "time.settling=0.1", "--set", "output.snapshot_interval=0.1"])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let ts = header(&out.join("timeseries.csv"));
+    for col in [
+        "t",
+        "eta_left",
+        "eta_right",
+        "theta",
+        "force_left",
+        "force_right",
+        "housner_force_left",
+        "housner_force_right",
+        "kinetic_energy",
+        "mass",
+    ] {
+        assert!(ts.iter().any(|c| c == col), "timeseries.csv lacks {col}: {ts:?}");
+    }
+    let rows = std::fs::read_to_string(out.join("timeseries.csv")).unwrap().lines().count() - 1;
+    assert_eq!(rows, 30, "one row per 0.01 s over 0.3 s");
+    let wp = header(&out.join("wall_pressure.csv"));
+    assert_eq!(wp, ["step", "t", "wall", "y", "p", "p_housner"]);
+    let wp_rows = std::fs::read_to_string(out.join("wall_pressure.csv")).unwrap().lines().count() - 1;
+    assert_eq!(wp_rows, 30 * 100, "50 inner-layer particles per side wall");
+    let snaps: Vec<_> = std::fs::read_dir(out.join("particles")).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(snaps.len(), 3, "{snaps:?}");
+    assert!(out.join("particles/000100.csv").exists());
+    let snap = std::fs::read_to_string(out.join("particles/000000.csv")).unwrap();
+    assert_eq!(snap.lines().next().unwrap(), "id,x,y,vx,vy,rho,p,kind");
+    assert_eq!(snap.lines().count() - 1, 1250 + 636);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "completed");
+    assert_eq!(summary["counts"]["fluid"], 1250);
+    assert_eq!(summary["counts"]["wall"], 636);
+    assert_eq!(summary["steps_done"], 300);
+    assert!((summary["resolved"]["h"].as_f64().unwrap() - 0.026).abs() < 1e-12);
+
+    // A second run into the same directory is refused and leaves the results alone.
+    let before = std::fs::read(out.join("timeseries.csv")).unwrap();
+    let o = sloshsph()
+        .args(["run", "cases/ono2007-sloshing.toml", "--quiet", "--out"])
+        .arg(&out)
+        .args(["--set", "time.end=0.05", "--set", "time.settling=0.01"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("not empty"));
+    assert_eq!(std::fs::read(out.join("timeseries.csv")).unwrap(), before);
+    // With --force it runs.
+    let st = sloshsph()
+        .args(["run", "cases/ono2007-sloshing.toml", "--quiet", "--force", "--out"])
+        .arg(&out)
+        .args(["--set", "time.end=0.05", "--set", "time.settling=0.01"])
+        .status()
+        .unwrap();
+    assert!(st.success());
+}
+
+/// Each malformed case exits non-zero (2) with a message naming the file and the field, and
+/// writes nothing.
+#[test]
+fn bad_cases_are_refused_with_the_field_named() {
+    let p = common::PAPER;
+    let cases: Vec<(&str, String, &str)> = vec![
+        ("missing field", p.replace("width = 1.0", ""), "tank.width"),
+        ("unknown key", p.replace("wall_layers = 3", "wall_layers = 3\ncolour = \"red\""), "tank.colour"),
+        ("negative spacing", p.replace("spacing = 0.02 ", "spacing = -0.02 "), "particles.spacing"),
+        ("fill deeper than the tank", p.replace("depth = 0.5 ", "depth = 1.5 "), "fluid.depth"),
+        ("spacing does not divide the tank", p.replace("spacing = 0.02 ", "spacing = 0.03 "), "tank.width"),
+        ("h smaller than the spacing", p.replace("h_over_dx = 1.3", "h_over_dx = 0.8"), "scheme.h_over_dx"),
+        ("zero dt", p.replace("dt = 1.0e-3", "dt = 0.0"), "time.dt"),
+        ("negative dt", p.replace("dt = 1.0e-3", "dt = -1.0e-3"), "time.dt"),
+        ("excitation starts after the end", p.replace("settling = 2.0", "settling = 20.0"), "time.settling"),
+        ("wrong type", p.replace("end = 12.0", "end = \"long\""), "time.end"),
+        ("unknown scheme", p.replace("kind = \"ono2007\"", "kind = \"sph2000\""), "scheme.kind"),
+        ("gamma not allowed", p.replace("gamma = 7", "gamma = 0"), "scheme.gamma"),
+        (
+            "beta out of range",
+            p.replace("free_surface_beta = 0.95", "free_surface_beta = 1.5"),
+            "scheme.free_surface_beta",
+        ),
+        ("too few wall layers", p.replace("wall_layers = 3", "wall_layers = 2"), "tank.wall_layers"),
+        ("sinusoid without omega", p.replace("omega = 5.311", ""), "excitation.omega"),
+        ("negative viscosity", p.replace("viscosity = 1.0e-3", "viscosity = -1.0"), "fluid.viscosity"),
+        (
+            "output interval below dt",
+            p.replace("timeseries_interval = 0.01", "timeseries_interval = 0.0001"),
+            "output.timeseries_interval",
+        ),
+        ("syntax error", p.replace("height = 1.0 ", "height = = 1.0 "), "tank.height"),
+    ];
+    let dir = tempfile::tempdir().unwrap();
+    for (what, text, field) in &cases {
+        assert_ne!(text, p, "{what}: the replacement must change the case");
+        let file = dir.path().join("bad.toml");
+        std::fs::write(&file, text).unwrap();
+        let out = dir.path().join("out");
+        let o = sloshsph().arg("run").arg(&file).arg("--out").arg(&out).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{what}: {err}");
+        assert!(err.contains(field), "{what}: message does not name `{field}`: {err}");
+        assert!(err.contains("bad.toml"), "{what}: message does not name the file: {err}");
+        assert!(!err.contains("panicked"), "{what}: {err}");
+        assert!(!out.exists(), "{what}: nothing may be written");
+    }
+    // The line number points at the offending key.
+    let text = p.replace("spacing = 0.02 ", "spacing = -0.02 ");
+    let line = text.lines().position(|l| l.starts_with("spacing")).unwrap() + 1;
+    let file = dir.path().join("bad.toml");
+    std::fs::write(&file, &text).unwrap();
+    let o = sloshsph().arg("run").arg(&file).output().unwrap();
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains(&format!("bad.toml:{line}:")),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    // A bad --set names the override.
+    let o = sloshsph().args(["run", "cases/ono2007-sloshing.toml", "--set", "time.dt=-1"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("time.dt") && err.contains("--set"), "{err}");
+    // A missing file.
+    let o = sloshsph().args(["run", "cases/no-such-case.toml"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no-such-case.toml"));
+}

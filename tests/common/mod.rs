@@ -1,0 +1,21 @@
+#![allow(dead_code)]
+use sloshsph::case::{Case, LoadedCase};
+
+pub const PAPER: &str = include_str!("../../cases/ono2007-sloshing.toml");
+
+pub fn paper(overrides: &[&str]) -> LoadedCase {
+    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    Case::from_text("cases/ono2007-sloshing.toml", PAPER, &o).expect("paper case is valid")
+}
+
+/// Ordinary least squares y = a + b x: (slope b, intercept a, R²).
+pub fn linear_fit(x: &[f64], y: &[f64]) -> (f64, f64, f64) {
+    let n = x.len() as f64;
+    let mx = x.iter().sum::<f64>() / n;
+    let my = y.iter().sum::<f64>() / n;
+    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let sxx: f64 = x.iter().map(|a| (a - mx) * (a - mx)).sum();
+    let syy: f64 = y.iter().map(|b| (b - my) * (b - my)).sum();
+    let b = sxy / sxx;
+    (b, my - b * mx, sxy * sxy / (sxx * syy))
+}

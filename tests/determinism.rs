@@ -1,0 +1,46 @@
+//! The CPU backend gives bit-identical state whatever the thread count.
+
+use sloshsph::simulation::Simulation;
+
+mod common;
+
+/// Positions, velocities and densities by id, and every step's wall-pressure probes.
+type Outcome = (Vec<[f32; 2]>, Vec<[f32; 2]>, Vec<f32>, Vec<f32>);
+
+fn run(threads: usize, steps: u64) -> Outcome {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    pool.install(|| {
+        // A short settling so that the 100 steps include shaking.
+        let case = common::paper(&["time.settling=0.05"]).case;
+        let mut sim = Simulation::new(&case);
+        let mut wall_p = vec![];
+        for _ in 0..steps {
+            sim.compute().unwrap();
+            wall_p.extend_from_slice(&sim.probes.wall_pressure);
+            sim.advance();
+        }
+        sim.compute().unwrap();
+        let s = &sim.solver;
+        (s.by_id(&s.state.pos), s.by_id(&s.state.vel), s.by_id(&s.state.rho), wall_p)
+    })
+}
+
+fn bits2(v: &[[f32; 2]]) -> Vec<u64> {
+    v.iter().map(|a| ((a[0].to_bits() as u64) << 32) | a[1].to_bits() as u64).collect()
+}
+fn bits1(v: &[f32]) -> Vec<u32> {
+    v.iter().map(|a| a.to_bits()).collect()
+}
+
+#[test]
+fn one_and_two_threads_are_bit_identical_after_100_steps() {
+    let a = run(1, 100);
+    let b = run(2, 100);
+    assert_eq!(bits2(&a.0), bits2(&b.0), "positions");
+    assert_eq!(bits2(&a.1), bits2(&b.1), "velocities");
+    assert_eq!(bits1(&a.2), bits1(&b.2), "densities");
+    assert_eq!(bits1(&a.3), bits1(&b.3), "wall pressure probes");
+    // The run moved: not a trivially static state.
+    let c = run(1, 0);
+    assert_ne!(bits2(&a.0), bits2(&c.0));
+}
