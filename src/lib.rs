@@ -6,9 +6,11 @@
 //! (stepping) → `probes` (what the paper measures) → `theory` (Housner, hydrostatics) →
 //! `output` and `run` (files).
 
+pub mod backend;
 pub mod case;
 pub mod cpu;
 pub mod excitation;
+pub mod gpu;
 pub mod kernel;
 pub mod output;
 pub mod params;

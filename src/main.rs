@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand, ValueEnum};
 use sloshsph::case::Case;
 use sloshsph::run::{RunError, RunOptions, run_case};
+use sloshsph::simulation::BackendChoice;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -19,6 +20,10 @@ struct Cli {
 
 #[derive(Clone, Copy, ValueEnum)]
 enum Backend {
+    /// A hardware GPU when there is one, otherwise the CPU (says which it took).
+    Auto,
+    /// wgpu compute shaders; software adapters (lavapipe, llvmpipe) accepted.
+    Gpu,
     /// The CPU backend (parallel over particles).
     Cpu,
 }
@@ -32,8 +37,17 @@ enum Command {
         /// Output directory (default: the case's output.directory).
         #[arg(long)]
         out: Option<PathBuf>,
-        #[arg(long, value_enum, default_value = "cpu")]
+        #[arg(long, value_enum, default_value = "auto")]
         backend: Backend,
+        /// Pick the GPU adapter whose name contains NAME (see `sloshsph adapters`).
+        #[arg(long, value_name = "NAME")]
+        adapter: Option<String>,
+        /// Print per-pass GPU times from timestamp queries (GPU backend).
+        #[arg(long)]
+        profile: bool,
+        /// Workgroup size of the GPU particle passes.
+        #[arg(long, default_value_t = sloshsph::gpu::DEFAULT_WORKGROUP, value_parser = clap::value_parser!(u32).range(1..=256))]
+        workgroup: u32,
         /// Override a case field: --set time.end=3.0 (repeatable; same validation as the file).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
@@ -47,12 +61,24 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// List the adapters wgpu sees, with backend and device type.
+    Adapters,
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
-        Command::Run { case, out, backend: Backend::Cpu, set, threads, force, quiet } => {
+        Command::Adapters => {
+            let list = sloshsph::gpu::context::describe_adapters();
+            if list.is_empty() {
+                println!("wgpu sees no adapter; the CPU backend (--backend cpu) still runs");
+            }
+            for a in list {
+                println!("{a}");
+            }
+            ExitCode::SUCCESS
+        }
+        Command::Run { case, out, backend, adapter, profile, workgroup, set, threads, force, quiet } => {
             let loaded = match Case::load(&case, &set) {
                 Ok(l) => l,
                 Err(e) => {
@@ -73,7 +99,12 @@ fn main() -> ExitCode {
                 }
             };
             let out_dir = out.unwrap_or_else(|| PathBuf::from(&loaded.case.output.directory));
-            let opts = RunOptions { out_dir, force, quiet, threads };
+            let backend = match backend {
+                Backend::Auto => BackendChoice::Auto { adapter },
+                Backend::Gpu => BackendChoice::Gpu { adapter, profile, workgroup },
+                Backend::Cpu => BackendChoice::Cpu,
+            };
+            let opts = RunOptions { out_dir, force, quiet, threads, backend };
             match pool.install(|| run_case(&loaded, &opts)) {
                 Ok(s) if s.status == "completed" => ExitCode::SUCCESS,
                 Ok(s) => {

@@ -49,9 +49,27 @@ pub struct SimParams {
     pub dt: f32,
 
     pub gravity: f32,
+    /// Probes: watched wall particles, surface columns, 1 / column width, ε of eq (23).
+    pub n_watched: u32,
+    pub n_columns: u32,
+    pub inv_column_width: f32,
+
+    pub epsilon: f32,
+    /// 2/3 of eq (5), passed rather than written as a literal so both sides use the same bits.
+    pub two_thirds: f32,
     pub _pad0: u32,
     pub _pad1: u32,
-    pub _pad2: u32,
+}
+
+/// The per-step uniform of the GPU passes (twin of `Step` in shaders/prelude.wgsl): the body
+/// force, the first-step flag of the leap-frog and the step's slot in the batch buffers.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct StepUniform {
+    pub body_x: f32,
+    pub body_y: f32,
+    pub first_step: u32,
+    pub slot: u32,
 }
 
 /// The uniform grid the counting sort bins particles into (fixed for a run).
@@ -112,9 +130,13 @@ impl SimParams {
             phi2: ((case.scheme.phi_factor * h) * (case.scheme.phi_factor * h)) as f32,
             dt: case.dt() as f32,
             gravity: case.gravity as f32,
+            n_watched: 0,
+            n_columns: 1,
+            inv_column_width: (1.0 / case.tank.width) as f32,
+            epsilon: case.output.pressure_smoothing as f32,
+            two_thirds: 2.0f32 / 3.0f32,
             _pad0: 0,
             _pad1: 0,
-            _pad2: 0,
         }
     }
 

@@ -3,7 +3,7 @@
 use crate::case::LoadedCase;
 use crate::output::{self, CsvOut, SnapshotParticle, TimeseriesRow, WallPressureRow};
 use crate::probes::{Surface, TimeWindow};
-use crate::simulation::Simulation;
+use crate::simulation::{BackendChoice, GPU_BATCH, Simulation};
 use crate::theory::Side;
 use serde::Serialize;
 use std::collections::VecDeque;
@@ -15,6 +15,7 @@ pub struct RunOptions {
     pub force: bool,
     pub quiet: bool,
     pub threads: usize,
+    pub backend: BackendChoice,
 }
 
 /// What `summary.json` holds.
@@ -24,6 +25,7 @@ pub struct Summary {
     pub overrides: Vec<String>,
     pub case: crate::case::Case,
     pub backend: String,
+    pub backend_note: Option<String>,
     pub threads: usize,
     pub resolved: Resolved,
     pub counts: Counts,
@@ -34,6 +36,8 @@ pub struct Summary {
     pub particle_steps_per_second: f64,
     pub status: String,
     pub message: Option<String>,
+    /// Seconds per step of each GPU pass (`--profile`), from timestamp queries.
+    pub profile: Option<Vec<(String, f64)>>,
 }
 
 #[derive(Serialize)]
@@ -73,12 +77,15 @@ pub enum RunError {
     OutputDir(String),
     /// Writing an output failed.
     Io(String),
+    /// The chosen backend could not start (no adapter, a missing limit).
+    Backend(String),
 }
 
 impl std::fmt::Display for RunError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             RunError::OutputDir(m) | RunError::Io(m) => f.write_str(m),
+            RunError::Backend(m) => write!(f, "{m}. The CPU backend runs everywhere: --backend cpu"),
         }
     }
 }
@@ -93,14 +100,14 @@ impl From<String> for RunError {
 /// leaves the domain) returns its summary with status "failed" and keeps all it recorded.
 pub fn run_case(loaded: &LoadedCase, opts: &RunOptions) -> Result<Summary, RunError> {
     let case = &loaded.case;
+    let mut sim = Simulation::new(case, &opts.backend).map_err(RunError::Backend)?;
     output::prepare_dir(&opts.out_dir, opts.force).map_err(RunError::OutputDir)?;
-    let mut sim = Simulation::new(case);
     let say = |s: String| {
         if !opts.quiet {
             eprintln!("{s}");
         }
     };
-    let p = sim.solver.params;
+    let p = sim.params;
     let grid = p.grid();
     let resolved = Resolved {
         h: case.h(),
@@ -116,7 +123,7 @@ pub fn run_case(loaded: &LoadedCase, opts: &RunOptions) -> Result<Summary, RunEr
     };
     let steps = case.steps();
     say(format!(
-        "case {} ({}): {} fluid + {} wall = {} particles, h = {:.4} m, dt = {:.3e} s, {} steps, acoustic CFL c0·dt/h = {:.3} (c0 = {:.2} m/s), backend cpu ({} threads)",
+        "case {} ({}): {} fluid + {} wall = {} particles, h = {:.4} m, dt = {:.3e} s, {} steps, acoustic CFL c0·dt/h = {:.3} (c0 = {:.2} m/s), backend {}",
         case.name,
         loaded.file,
         sim.n_fluid,
@@ -127,8 +134,11 @@ pub fn run_case(loaded: &LoadedCase, opts: &RunOptions) -> Result<Summary, RunEr
         steps,
         resolved.acoustic_cfl,
         resolved.acoustic_speed,
-        opts.threads
+        sim.backend.describe()
     ));
+    if let Some(note) = &sim.backend_note {
+        say(note.clone());
+    }
 
     let mut ts = CsvOut::create(opts.out_dir.join("timeseries.csv"))?;
     let mut wp = CsvOut::create(opts.out_dir.join("wall_pressure.csv"))?;
@@ -139,10 +149,13 @@ pub fn run_case(loaded: &LoadedCase, opts: &RunOptions) -> Result<Summary, RunEr
     let dx = case.particles.spacing;
     let n_left = sim.wall_probes.left.len();
     let n_right = sim.wall_probes.right.len();
-    let wall_y: Vec<f64> = {
-        let pos = &sim.solver.state.pos; // id order before the first step
-        sim.wall_probes.left.iter().chain(&sim.wall_probes.right).map(|&i| pos[i as usize][1] as f64).collect()
-    };
+    let wall_y: Vec<f64> = sim
+        .wall_probes
+        .left
+        .iter()
+        .chain(&sim.wall_probes.right)
+        .map(|&i| sim.initial_pos[i as usize][1] as f64)
+        .collect();
     let mass = sim.fluid_mass();
     let started = Instant::now();
     let mut last_report = Instant::now();
@@ -185,41 +198,57 @@ pub fn run_case(loaded: &LoadedCase, opts: &RunOptions) -> Result<Summary, RunEr
             wp.flush()
         };
 
-    for n in 0..steps {
-        if let Err(e) = sim.compute() {
+    let mut batch = Vec::with_capacity(GPU_BATCH);
+    let mut n = 0u64;
+    while n < steps {
+        // A batch ends at the next snapshot step, so that its state can be read.
+        let mut end = steps.min(n + GPU_BATCH as u64);
+        if let Some(k) = snap_every {
+            let next = n.div_ceil(k) * k;
+            if next < end {
+                end = next + 1;
+            }
+        }
+        batch.clear();
+        let res = sim.compute_batch((end - n) as usize, &mut batch);
+        for (i, probes) in batch.iter().enumerate() {
+            let step = n + i as u64;
+            window.push(step, probes);
+            if step.is_multiple_of(every) {
+                pending.push_back(Pending {
+                    step,
+                    t: sim.time_of(step),
+                    a_x: sim.body_x(step),
+                    surface: sim.columns.surface(&probes.column_top),
+                    kinetic_energy: probes.kinetic_energy,
+                });
+            }
+            while pending.front().is_some_and(|pd| window.ready(pd.step, step)) {
+                let pd = pending.pop_front().expect("just checked");
+                emit(&pd, &window, &mut ts, &mut wp, &sim)?;
+            }
+        }
+        if let Err(e) = res {
             failure = Some(e.to_string());
             break;
         }
-        window.push(n, &sim.probes);
-        if n % every == 0 {
-            pending.push_back(Pending {
-                step: n,
-                t: sim.time(),
-                a_x: sim.body_x(),
-                surface: sim.columns.surface(&sim.probes.column_top),
-                kinetic_energy: sim.probes.kinetic_energy,
-            });
+        let last = end - 1;
+        if snap_every.is_some_and(|k| last.is_multiple_of(k)) {
+            write_snapshot(&mut sim, &opts.out_dir, last)?;
         }
-        while pending.front().is_some_and(|pd| window.ready(pd.step, n)) {
-            let pd = pending.pop_front().expect("just checked");
-            emit(&pd, &window, &mut ts, &mut wp, &sim)?;
-        }
-        if snap_every.is_some_and(|k| n % k == 0) {
-            write_snapshot(&sim, &opts.out_dir, n)?;
-        }
-        sim.advance();
-        if !opts.quiet && (last_report.elapsed().as_secs_f64() > 2.0 || n + 1 == steps) {
+        n = end;
+        if !opts.quiet && (last_report.elapsed().as_secs_f64() > 2.0 || n == steps) {
             last_report = Instant::now();
             let el = started.elapsed().as_secs_f64();
-            let rate = (n + 1) as f64 / el;
+            let rate = n as f64 / el;
             eprintln!(
                 "  t = {:7.3} s  step {:>8}/{}  {:5.1}%  {:8.0} steps/s  ETA {:6.1} s",
-                sim.time(),
-                n + 1,
+                sim.time_of(n),
+                n,
                 steps,
-                100.0 * (n + 1) as f64 / steps as f64,
+                100.0 * n as f64 / steps as f64,
                 rate,
-                (steps - n - 1) as f64 / rate
+                (steps - n) as f64 / rate
             );
         }
     }
@@ -232,19 +261,29 @@ pub fn run_case(loaded: &LoadedCase, opts: &RunOptions) -> Result<Summary, RunEr
         case_file: loaded.file.clone(),
         overrides: loaded.overrides.clone(),
         case: case.clone(),
-        backend: "cpu".into(),
+        backend: sim.backend.describe(),
+        backend_note: sim.backend_note.clone(),
         threads: opts.threads,
         resolved,
         counts: Counts { fluid: sim.n_fluid, wall: sim.n_wall, total: sim.n_fluid + sim.n_wall },
         steps_planned: steps,
         steps_done: sim.step,
-        t_end: sim.time(),
+        t_end: sim.time_of(sim.step),
         wall_seconds: wall,
         particle_steps_per_second: (sim.step as f64 * (sim.n_fluid + sim.n_wall) as f64) / wall.max(1e-9),
         status: if failure.is_some() { "failed".into() } else { "completed".into() },
         message: failure,
+        profile: sim.backend.profile(),
     };
     output::write_json(&opts.out_dir.join("summary.json"), &summary)?;
+    if let Some(prof) = &summary.profile {
+        let total: f64 = prof.iter().map(|(_, t)| t).sum();
+        say("GPU time per step by pass (timestamp queries, last step of each batch):".into());
+        for (name, t) in prof {
+            say(format!("  {name:<20} {:9.1} µs  {:5.1} %", t * 1e6, 100.0 * t / total.max(1e-30)));
+        }
+        say(format!("  {:<20} {:9.1} µs", "total", total * 1e6));
+    }
     say(format!(
         "{} {} steps in {:.1} s ({:.2e} particle-steps/s); outputs in {}",
         summary.status,
@@ -256,20 +295,19 @@ pub fn run_case(loaded: &LoadedCase, opts: &RunOptions) -> Result<Summary, RunEr
     Ok(summary)
 }
 
-fn write_snapshot(sim: &Simulation, dir: &Path, step: u64) -> Result<(), String> {
-    let s = &sim.solver.state;
-    let mut parts: Vec<SnapshotParticle> = (0..s.pos.len())
-        .map(|k| SnapshotParticle {
-            id: s.id[k],
-            x: s.pos[k][0],
-            y: s.pos[k][1],
-            vx: s.vpred[k][0],
-            vy: s.vpred[k][1],
-            rho: s.rho[k],
-            p: s.stress[k][3],
-            kind: s.kind[k],
+fn write_snapshot(sim: &mut Simulation, dir: &Path, step: u64) -> Result<(), String> {
+    let s = sim.snapshot();
+    let parts: Vec<SnapshotParticle> = (0..s.pos.len())
+        .map(|i| SnapshotParticle {
+            id: i as u32,
+            x: s.pos[i][0],
+            y: s.pos[i][1],
+            vx: s.vel[i][0],
+            vy: s.vel[i][1],
+            rho: s.rho[i],
+            p: s.p[i],
+            kind: s.kind[i],
         })
         .collect();
-    parts.sort_by_key(|q| q.id);
     output::write_snapshot(dir, step, &parts).map(|_| ())
 }

@@ -1,9 +1,11 @@
-//! A case set up and stepping: the particles, the solver, the probes and the references.
+//! A case set up on a backend: the particles, the probes and the references, stepped in batches.
 //! Used by `run` (which adds the outputs) and directly by tests.
 
+use crate::backend::{Backend, CpuBackend, ParticleSnapshot};
 use crate::case::Case;
-use crate::cpu::{CpuSolver, OutsideGrid, ProbeLayout, StepProbes};
+use crate::cpu::{CpuSolver, OutsideGrid, StepProbes};
 use crate::excitation::{body_force, body_force_x};
+use crate::gpu::{self, GpuSolver};
 use crate::params::SimParams;
 use crate::probes::Columns;
 use crate::setup::{Setup, WallProbes};
@@ -24,7 +26,7 @@ impl fmt::Display for StepError {
         let what = if self.outside.x.is_finite() && self.outside.y.is_finite() {
             format!("left the computational domain at ({:.4}, {:.4}) m", self.outside.x, self.outside.y)
         } else {
-            "has a non-finite position (the solution blew up)".to_string()
+            "left the computational domain or has a non-finite position (the solution blew up)".to_string()
         };
         write!(
             f,
@@ -37,93 +39,157 @@ impl fmt::Display for StepError {
 
 impl std::error::Error for StepError {}
 
+/// Which backend to run on (DESIGN.md §3).
+#[derive(Clone, Debug, PartialEq)]
+pub enum BackendChoice {
+    /// A hardware GPU when wgpu sees one, otherwise the CPU.
+    Auto {
+        adapter: Option<String>,
+    },
+    /// wgpu, software adapters accepted.
+    Gpu {
+        adapter: Option<String>,
+        profile: bool,
+        workgroup: u32,
+    },
+    Cpu,
+}
+
+/// Steps per GPU submission (probe buffers hold this many steps).
+pub const GPU_BATCH: usize = 128;
+
 pub struct Simulation {
     pub case: Case,
+    pub params: SimParams,
     pub n_fluid: usize,
     pub n_wall: usize,
     pub wall_probes: WallProbes,
-    pub solver: CpuSolver,
-    pub layout: ProbeLayout,
+    /// Initial positions by id.
+    pub initial_pos: Vec<[f32; 2]>,
+    pub backend: Box<dyn Backend>,
+    /// Why `auto` chose what it chose (None for an explicit choice).
+    pub backend_note: Option<String>,
     pub columns: Columns,
     pub housner: Housner,
-    /// Index of the next step to compute (t = step · dt).
+    /// Steps computed so far; the last computed step is `step − 1`.
     pub step: u64,
-    pub probes: StepProbes,
 }
 
 impl Simulation {
-    pub fn new(case: &Case) -> Self {
+    /// On the CPU backend (never fails).
+    pub fn cpu(case: &Case) -> Self {
+        Self::new(case, &BackendChoice::Cpu).expect("the CPU backend always starts")
+    }
+
+    pub fn new(case: &Case, choice: &BackendChoice) -> Result<Self, String> {
         let setup = Setup::from_case(case);
-        let params = SimParams::new(case, &setup.grid, setup.pos.len());
         let columns = Columns::new(case.tank.width, case.particles.spacing, case.output.wave_strip, case.fluid.depth);
-        let layout = ProbeLayout {
-            watched: setup.probes.all(),
-            epsilon: case.output.pressure_smoothing as f32,
-            inv_column_width: (1.0 / columns.width) as f32,
-            n_columns: columns.n as u32,
-        };
+        let mut params = SimParams::new(case, &setup.grid, setup.pos.len());
+        let watched = setup.probes.all();
+        params.n_watched = watched.len() as u32;
+        params.n_columns = columns.n as u32;
+        params.inv_column_width = (1.0 / columns.width) as f32;
         let housner = Housner {
             rho: case.fluid.density,
             g: case.gravity,
             depth: case.fluid.depth,
             half_width: 0.5 * case.tank.width,
         };
-        Simulation {
+        let n = setup.pos.len() as u64;
+        let max_binding = 16 * n.max(GPU_BATCH as u64 * (watched.len() as u64 + columns.n as u64));
+        let open_gpu = |adapter: &Option<String>, hardware_only: bool, profile: bool, workgroup: u32| {
+            gpu::context::open(adapter.as_deref(), hardware_only, max_binding, profile).map(|ctx| {
+                Box::new(GpuSolver::new(
+                    ctx,
+                    params,
+                    &setup.pos,
+                    &setup.vel,
+                    &setup.kind,
+                    &watched,
+                    GPU_BATCH,
+                    workgroup,
+                )) as Box<dyn Backend>
+            })
+        };
+        let cpu = || {
+            Box::new(CpuBackend::new(
+                CpuSolver::new(params, setup.pos.clone(), setup.vel.clone(), setup.kind.clone()),
+                watched.clone(),
+            )) as Box<dyn Backend>
+        };
+        let (backend, backend_note) = match choice {
+            BackendChoice::Cpu => (cpu(), None),
+            BackendChoice::Gpu { adapter, profile, workgroup } => {
+                (open_gpu(adapter, false, *profile, *workgroup)?, None)
+            }
+            BackendChoice::Auto { adapter } => match open_gpu(adapter, true, false, gpu::DEFAULT_WORKGROUP) {
+                Ok(b) => (b, Some("auto: a hardware GPU is present".to_string())),
+                Err(e) => (cpu(), Some(format!("auto: {e}; using the CPU backend"))),
+            },
+        };
+        Ok(Simulation {
+            case: case.clone(),
+            params,
             n_fluid: setup.n_fluid,
             n_wall: setup.n_wall,
             wall_probes: setup.probes.clone(),
-            solver: CpuSolver::new(params, setup.pos, setup.vel, setup.kind),
-            layout,
+            initial_pos: setup.pos.clone(),
+            backend,
+            backend_note,
             columns,
             housner,
             step: 0,
-            probes: StepProbes { wall_pressure: vec![], column_top: vec![], kinetic_energy: 0.0 },
-            case: case.clone(),
-        }
+        })
     }
 
     pub fn dt(&self) -> f64 {
         self.case.dt()
     }
 
-    /// Time of the next step to compute.
-    pub fn time(&self) -> f64 {
-        self.step as f64 * self.dt()
+    /// Time of step k.
+    pub fn time_of(&self, k: u64) -> f64 {
+        k as f64 * self.dt()
     }
 
-    /// The body force a_x at the next step.
-    pub fn body_x(&self) -> f64 {
-        body_force_x(&self.case, self.time())
+    /// The body force a_x at step k.
+    pub fn body_x(&self, k: u64) -> f64 {
+        body_force_x(&self.case, self.time_of(k))
     }
 
-    /// Computes densities, pressures and accelerations at the current state and its probes.
-    pub fn compute(&mut self) -> Result<(), StepError> {
-        let [fx, fy] = body_force(&self.case, self.time());
-        self.solver.compute([fx as f32, fy as f32]).map_err(|outside| StepError {
-            step: self.step,
-            t: self.time(),
-            outside,
-            acoustic_cfl: self.case.acoustic_cfl(),
-        })?;
-        self.solver.probe(&self.layout, &mut self.probes);
-        Ok(())
+    /// Computes the next `n` steps (each advanced from the one before), appending their probes.
+    pub fn compute_batch(&mut self, n: usize, out: &mut Vec<StepProbes>) -> Result<(), StepError> {
+        let bodies: Vec<[f32; 2]> = (0..n as u64)
+            .map(|k| {
+                let [fx, fy] = body_force(&self.case, self.time_of(self.step + k));
+                [fx as f32, fy as f32]
+            })
+            .collect();
+        let res = self.backend.compute_steps(&bodies, out);
+        match res {
+            Ok(()) => {
+                self.step += n as u64;
+                Ok(())
+            }
+            Err(f) => {
+                let step = self.step + f.index as u64;
+                self.step = step;
+                Err(StepError {
+                    step,
+                    t: self.time_of(step),
+                    outside: f.outside,
+                    acoustic_cfl: self.case.acoustic_cfl(),
+                })
+            }
+        }
     }
 
-    /// Leap-frog to the next step (after `compute`).
-    pub fn advance(&mut self) {
-        self.solver.advance();
-        self.step += 1;
-    }
-
-    /// `compute` then `advance`.
-    pub fn step(&mut self) -> Result<(), StepError> {
-        self.compute()?;
-        self.advance();
-        Ok(())
+    /// The state of the last computed step, by id.
+    pub fn snapshot(&mut self) -> ParticleSnapshot {
+        self.backend.snapshot()
     }
 
     /// Total fluid mass per unit width, kg/m.
     pub fn fluid_mass(&self) -> f64 {
-        self.n_fluid as f64 * self.solver.params.mass as f64
+        self.n_fluid as f64 * self.params.mass as f64
     }
 }

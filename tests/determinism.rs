@@ -4,7 +4,7 @@ use sloshsph::simulation::Simulation;
 
 mod common;
 
-/// Positions, velocities and densities by id, and every step's wall-pressure probes.
+/// Positions, velocities (vₙ) and densities by id, and every step's wall-pressure probes.
 type Outcome = (Vec<[f32; 2]>, Vec<[f32; 2]>, Vec<f32>, Vec<f32>);
 
 fn run(threads: usize, steps: u64) -> Outcome {
@@ -12,16 +12,12 @@ fn run(threads: usize, steps: u64) -> Outcome {
     pool.install(|| {
         // A short settling so that the 100 steps include shaking.
         let case = common::paper(&["time.settling=0.05"]).case;
-        let mut sim = Simulation::new(&case);
-        let mut wall_p = vec![];
-        for _ in 0..steps {
-            sim.compute().unwrap();
-            wall_p.extend_from_slice(&sim.probes.wall_pressure);
-            sim.advance();
-        }
-        sim.compute().unwrap();
-        let s = &sim.solver;
-        (s.by_id(&s.state.pos), s.by_id(&s.state.vel), s.by_id(&s.state.rho), wall_p)
+        let mut sim = Simulation::cpu(&case);
+        let mut probes = vec![];
+        sim.compute_batch(steps as usize + 1, &mut probes).unwrap();
+        let wall_p = probes.iter().flat_map(|p| p.wall_pressure.iter().copied()).collect();
+        let s = sim.snapshot();
+        (s.pos, s.vel, s.rho, wall_p)
     })
 }
 

@@ -12,25 +12,24 @@ mod common;
 #[test]
 fn hydrostatic_pressure_after_settling() {
     let case = common::paper(&["excitation.kind=none", "time.end=2.0"]).case;
-    let mut sim = Simulation::new(&case);
-    let steps = case.steps();
-    for _ in 0..steps {
-        sim.step().unwrap();
-    }
-    sim.compute().unwrap();
-    let surface = sim.columns.surface(&sim.probes.column_top);
+    let mut sim = Simulation::cpu(&case);
+    // Steps 0 … N: the last one is the state at t = 2 s.
+    let mut probes = vec![];
+    sim.compute_batch(case.steps() as usize + 1, &mut probes).unwrap();
+    let last = probes.last().unwrap();
+    let surface = sim.columns.surface(&last.column_top);
     let level = case.fluid.depth + 0.5 * (surface.eta_left + surface.eta_right);
     // Level within a quarter spacing across the tank (the surface is resolved by particles).
     assert!(surface.slope.abs() * case.tank.width < 0.25 * case.particles.spacing, "surface slope {}", surface.slope);
     // Mean surface height over all columns.
-    let tops: Vec<f64> = sim.probes.column_top.iter().map(|&t| t as f64 + 0.5 * case.particles.spacing).collect();
+    let tops: Vec<f64> = last.column_top.iter().map(|&t| t as f64 + 0.5 * case.particles.spacing).collect();
     let mean_level = tops.iter().sum::<f64>() / tops.len() as f64;
-    let s = &sim.solver.state;
+    let s = sim.snapshot();
     let (mut x, mut y) = (vec![], vec![]);
     for k in 0..s.pos.len() {
         if s.kind[k] == KIND_FLUID {
             x.push(case.fluid.density * case.gravity * (mean_level - s.pos[k][1] as f64));
-            y.push(s.stress[k][3] as f64);
+            y.push(s.p[k] as f64);
         }
     }
     let (slope, intercept, r2) = common::linear_fit(&x, &y);

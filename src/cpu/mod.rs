@@ -23,7 +23,7 @@ pub use grid_count::{OutsideGrid, grid_count};
 pub use grid_scan::grid_scan;
 pub use grid_scatter::grid_scatter;
 pub use leapfrog::leapfrog;
-pub use probes::{ProbeLayout, StepProbes, probes};
+pub use probes::{StepProbes, probes};
 pub use reorder::reorder;
 pub use surface_eos_strain::surface_eos_strain;
 
@@ -123,11 +123,11 @@ impl CpuSolver {
     }
 
     /// The probes of the state last computed.
-    pub fn probe(&self, layout: &ProbeLayout, out: &mut StepProbes) {
+    pub fn probe(&self, watched: &[u32], out: &mut StepProbes) {
         let s = &self.state;
         probes(
             &self.params,
-            layout,
+            watched,
             &s.cell_start,
             &s.index_of_id,
             &s.pos,

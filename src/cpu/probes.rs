@@ -6,20 +6,17 @@
 //!   The ±N-step time window is applied afterwards (`crate::probes`).
 //! - The highest fluid particle in each surface column (columns of `column_width` across the
 //!   tank, the first and last being the strips next to the walls).
-//! - The kinetic energy ½ m Σ |vₙ|² of the fluid, with vₙ the predicted velocity.
+//! - The kinetic energy ½ m Σ |vₙ|² of the fluid, with vₙ the predicted velocity, summed in the
+//!   order of the shader: REDUCE strided partial sums, then their sum in order.
+//!
+//! Column and energy use `SimParams` (n_columns, inv_column_width, epsilon); the watched ids are
+//! a buffer of their own.
 
 use super::neighbours::{cell_coords, for_each_in_block};
 use crate::params::{KIND_FLUID, SimParams};
 
-/// What the probes pass needs besides the particle state.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ProbeLayout {
-    /// Watched wall particles, by id (left wall, right wall, roof).
-    pub watched: Vec<u32>,
-    pub epsilon: f32,
-    pub inv_column_width: f32,
-    pub n_columns: u32,
-}
+/// Partial sums of the fixed-order kinetic-energy reduction (`probe_energy_partials`).
+pub const REDUCE: usize = 256;
 
 /// One step's raw probe values.
 #[derive(Clone, Debug, PartialEq)]
@@ -35,7 +32,6 @@ pub struct StepProbes {
 /// The eq (23) smoothed pressure of particle j.
 fn smoothed_pressure(
     p: &SimParams,
-    epsilon: f32,
     cell_start: &[u32],
     pos: &[[f32; 2]],
     rho: &[f32],
@@ -55,13 +51,13 @@ fn smoothed_pressure(
             sum += (pj - stress[m][3]) * k.w(r2.sqrt()) / rho[m];
         }
     });
-    pj - epsilon * (p.mass * sum)
+    pj - p.epsilon * (p.mass * sum)
 }
 
 #[allow(clippy::too_many_arguments)]
 pub fn probes(
     p: &SimParams,
-    layout: &ProbeLayout,
+    watched: &[u32],
     cell_start: &[u32],
     index_of_id: &[u32],
     pos: &[[f32; 2]],
@@ -72,8 +68,8 @@ pub fn probes(
     stress: &[[f32; 4]],
     out: &mut StepProbes,
 ) {
-    out.wall_pressure.resize(layout.watched.len(), 0.0);
-    for (w, out_p) in layout.watched.iter().zip(out.wall_pressure.iter_mut()) {
+    out.wall_pressure.resize(watched.len(), 0.0);
+    for (w, out_p) in watched.iter().zip(out.wall_pressure.iter_mut()) {
         let i = index_of_id[*w as usize] as usize;
         let [xi, yi] = pos[i];
         let (cx, cy) = cell_coords(p, xi, yi).expect("binned by grid_count");
@@ -96,24 +92,50 @@ pub fn probes(
             }
         });
         *out_p = match best {
-            Some((_, _, j)) => smoothed_pressure(p, layout.epsilon, cell_start, pos, rho, stress, j),
+            Some((_, _, j)) => smoothed_pressure(p, cell_start, pos, rho, stress, j),
             None => 0.0,
         };
     }
     out.column_top.clear();
-    out.column_top.resize(layout.n_columns as usize, f32::NEG_INFINITY);
-    let mut ke = 0.0f64;
+    out.column_top.resize(p.n_columns as usize, f32::NEG_INFINITY);
     for i in 0..pos.len() {
         if kind[i] != KIND_FLUID {
             continue;
         }
         let [x, y] = pos[i];
-        let c = ((x * layout.inv_column_width).floor().max(0.0) as u32).min(layout.n_columns - 1) as usize;
+        let c = ((x * p.inv_column_width).floor().max(0.0) as u32).min(p.n_columns - 1) as usize;
         if y > out.column_top[c] {
             out.column_top[c] = y;
         }
-        let [vx, vy] = vpred[i];
-        ke += (vx * vx + vy * vy) as f64;
     }
-    out.kinetic_energy = 0.5 * p.mass as f64 * ke;
+    out.kinetic_energy = kinetic_energy(p, vpred, kind) as f64;
+}
+
+/// The REDUCE strided partial sums of |v|² over the fluid (twin of `probe_energy_partials`).
+pub fn kinetic_energy_partials(vpred: &[[f32; 2]], kind: &[u32]) -> [f32; REDUCE] {
+    let mut partial = [0.0f32; REDUCE];
+    for (t, s) in partial.iter_mut().enumerate() {
+        // x and y apart, as the shader does (see probes.wgsl).
+        let (mut sx, mut sy) = (0.0f32, 0.0f32);
+        let mut i = t;
+        while i < vpred.len() {
+            if kind[i] == KIND_FLUID {
+                let [vx, vy] = vpred[i];
+                sx += vx * vx;
+                sy += vy * vy;
+            }
+            i += REDUCE;
+        }
+        *s = sx + sy;
+    }
+    partial
+}
+
+/// ½ m Σ |v|² over the fluid in the shader's order (twin of `probe_energy_total`).
+pub fn kinetic_energy(p: &SimParams, vpred: &[[f32; 2]], kind: &[u32]) -> f32 {
+    let mut s = 0.0f32;
+    for x in kinetic_energy_partials(vpred, kind) {
+        s += x;
+    }
+    0.5 * p.mass * s
 }

@@ -67,7 +67,7 @@ pub fn surface_eos_strain(
         let r = if shepard < p.fs_beta { p.rho0 } else { rho_sum[i] };
         let pr = eos(p, r);
         let div = dxx + dyy;
-        let third = div * (2.0 / 3.0);
+        let third = div * p.two_thirds;
         let vxx = 2.0 * dxx - third;
         let vyy = 2.0 * dyy - third;
         let vxy = dxy + dyx;

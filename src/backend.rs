@@ -1,0 +1,86 @@
+//! What the run driver asks of a backend: batches of steps, per-step probes, snapshots.
+//! The CPU solver and the GPU solver both implement it.
+
+use crate::cpu::{CpuSolver, OutsideGrid, StepProbes};
+
+/// Particle state by id at the last computed step: positions, velocities (vₙ), densities,
+/// pressures, kinds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParticleSnapshot {
+    pub pos: Vec<[f32; 2]>,
+    pub vel: Vec<[f32; 2]>,
+    pub rho: Vec<f32>,
+    pub p: Vec<f32>,
+    pub kind: Vec<u32>,
+}
+
+/// A step of a batch that could not be computed: its index in the batch and the particle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BatchFailure {
+    pub index: usize,
+    pub outside: OutsideGrid,
+}
+
+pub trait Backend {
+    /// One line saying what runs: backend, device or threads.
+    fn describe(&self) -> String;
+
+    /// For each body force: advance the previous step (if one was computed), then compute the
+    /// step and its probes, appended to `out`. The last step is left computed, not advanced, so
+    /// that `snapshot` reads its state. On failure `out` holds the steps before it.
+    fn compute_steps(&mut self, bodies: &[[f32; 2]], out: &mut Vec<StepProbes>) -> Result<(), BatchFailure>;
+
+    /// The state of the last computed step, by id.
+    fn snapshot(&mut self) -> ParticleSnapshot;
+
+    /// Per-pass seconds per step, when the backend was asked to profile.
+    fn profile(&self) -> Option<Vec<(String, f64)>> {
+        None
+    }
+}
+
+/// The CPU backend: `CpuSolver` with the watched wall particles.
+pub struct CpuBackend {
+    pub solver: CpuSolver,
+    pub watched: Vec<u32>,
+    pub threads: usize,
+    computed: bool,
+}
+
+impl CpuBackend {
+    pub fn new(solver: CpuSolver, watched: Vec<u32>) -> Self {
+        CpuBackend { solver, watched, threads: rayon::current_num_threads(), computed: false }
+    }
+}
+
+impl Backend for CpuBackend {
+    fn describe(&self) -> String {
+        format!("cpu ({} threads)", self.threads)
+    }
+
+    fn compute_steps(&mut self, bodies: &[[f32; 2]], out: &mut Vec<StepProbes>) -> Result<(), BatchFailure> {
+        for (index, &body) in bodies.iter().enumerate() {
+            if self.computed {
+                self.solver.advance();
+            }
+            self.solver.compute(body).map_err(|outside| BatchFailure { index, outside })?;
+            self.computed = true;
+            let mut p = StepProbes { wall_pressure: vec![], column_top: vec![], kinetic_energy: 0.0 };
+            self.solver.probe(&self.watched, &mut p);
+            out.push(p);
+        }
+        Ok(())
+    }
+
+    fn snapshot(&mut self) -> ParticleSnapshot {
+        let s = &self.solver;
+        let st = &s.state;
+        ParticleSnapshot {
+            pos: s.by_id(&st.pos),
+            vel: s.by_id(&st.vpred),
+            rho: s.by_id(&st.rho),
+            p: s.by_id(&st.stress.iter().map(|x| x[3]).collect::<Vec<_>>()),
+            kind: s.by_id(&st.kind),
+        }
+    }
+}
