@@ -18,10 +18,6 @@ mod common;
 fn device() -> GpuContext {
     static CTX: OnceLock<GpuContext> = OnceLock::new();
     CTX.get_or_init(|| {
-        // SAFETY of the environment: Mesa prints a harmless warning without it.
-        if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
-            unsafe { std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir()) };
-        }
         open(Some("vulkan"), false, 64 << 20, false)
             .expect("a Vulkan adapter (install mesa-vulkan-drivers for lavapipe)")
     })
@@ -236,4 +232,16 @@ fn grid_sort_matches_at_awkward_sizes() {
         cpu.compute_steps(&[[0.0, -9.8]], &mut b).unwrap();
         assert_same(&gpu.pass_arrays(), &cpu_arrays(&cpu.solver), &format!("n = {n}"));
     }
+}
+
+/// llvmpipe on OpenGL (16 storage buffers per stage, no subgroups) runs the passes too; it gives
+/// the CPU's bits on the paper case, so the test holds it to that.
+#[test]
+fn llvmpipe_gl_runs_and_matches_the_cpu() {
+    let gl = BackendChoice::Gpu { adapter: Some("gl".into()), profile: false, workgroup: DEFAULT_WORKGROUP };
+    let (pg, sg) = run_paper(&gl, 150);
+    let (pc, sc) = run_paper(&BackendChoice::Cpu, 150);
+    assert_same_probes(&pg, &pc, "llvmpipe GL");
+    assert_eq!(bits(&sg.pos), bits(&sc.pos));
+    assert_eq!(bits(&sg.p), bits(&sc.p));
 }
