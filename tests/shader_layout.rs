@@ -18,10 +18,10 @@ fn module(src: &str) -> naga::Module {
 /// (member name, offset) and size of a named struct.
 fn layout(m: &naga::Module, name: &str) -> (Vec<(String, u32)>, u32) {
     for (_, ty) in m.types.iter() {
-        if ty.name.as_deref() == Some(name) {
-            if let TypeInner::Struct { members, span } = &ty.inner {
-                return (members.iter().map(|mb| (mb.name.clone().unwrap(), mb.offset)).collect(), *span);
-            }
+        if ty.name.as_deref() == Some(name)
+            && let TypeInner::Struct { members, span } = &ty.inner
+        {
+            return (members.iter().map(|mb| (mb.name.clone().unwrap(), mb.offset)).collect(), *span);
         }
     }
     panic!("struct {name} not found");
