@@ -72,6 +72,12 @@ impl Backend for CpuBackend {
         Ok(())
     }
 
+    fn profile(&self) -> Option<Vec<(String, f64)>> {
+        let (sum, steps) = self.solver.timers.as_ref()?;
+        let steps = (*steps).max(1) as f64;
+        Some(crate::gpu::PASS_NAMES.iter().zip(sum).map(|(n, s)| (n.to_string(), s / steps)).collect())
+    }
+
     fn snapshot(&mut self) -> ParticleSnapshot {
         let s = &self.solver;
         let st = &s.state;

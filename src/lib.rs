@@ -7,6 +7,7 @@
 //! `output` and `run` (files).
 
 pub mod backend;
+pub mod bench;
 pub mod case;
 pub mod cpu;
 pub mod excitation;

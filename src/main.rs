@@ -28,6 +28,13 @@ enum Backend {
     Cpu,
 }
 
+#[derive(Clone, Copy, ValueEnum)]
+enum BenchWhich {
+    Gpu,
+    Cpu,
+    Both,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Run a case file and write its outputs.
@@ -63,6 +70,35 @@ enum Command {
     },
     /// List the adapters wgpu sees, with backend and device type.
     Adapters,
+    /// Particle-steps per second of each backend on the paper's tank refined by factors k.
+    Bench {
+        /// The case to refine.
+        #[arg(long, default_value = "cases/ono2007-sloshing.toml")]
+        case: PathBuf,
+        #[arg(long, value_enum, default_value = "both")]
+        backend: BenchWhich,
+        /// Refinement factors: spacing dx/k, h scaled, dt/k.
+        #[arg(long, value_delimiter = ',', default_value = "1,2,4,8,16,32")]
+        factors: Vec<u32>,
+        /// Timed steps per size (after the warm-up).
+        #[arg(long, default_value_t = 200)]
+        steps: u64,
+        #[arg(long, default_value_t = 20)]
+        warmup: u64,
+        /// CSV of results; the plot is written beside it as .svg.
+        #[arg(long, default_value = "bench.csv")]
+        out: PathBuf,
+        #[arg(long, value_name = "NAME")]
+        adapter: Option<String>,
+        #[arg(long, default_value_t = sloshsph::gpu::DEFAULT_WORKGROUP, value_parser = clap::value_parser!(u32).range(1..=256))]
+        workgroup: u32,
+        /// Worker threads for the CPU backend (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Skip CPU sizes estimated to take longer than this, s.
+        #[arg(long, default_value_t = 60.0)]
+        cpu_limit: f64,
+    },
 }
 
 fn main() -> ExitCode {
@@ -77,6 +113,40 @@ fn main() -> ExitCode {
                 println!("{a}");
             }
             ExitCode::SUCCESS
+        }
+        Command::Bench { case, backend, factors, steps, warmup, out, adapter, workgroup, threads, cpu_limit } => {
+            use sloshsph::bench::{BenchBackend, BenchOptions, bench, table};
+            let loaded = match Case::load(&case, &[]) {
+                Ok(l) => l,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            if factors.is_empty() || factors.contains(&0) || steps == 0 {
+                eprintln!("error: --factors must be positive integers and --steps at least 1");
+                return ExitCode::from(2);
+            }
+            let backends = match backend {
+                BenchWhich::Gpu => vec![BenchBackend::Gpu],
+                BenchWhich::Cpu => vec![BenchBackend::Cpu],
+                BenchWhich::Both => vec![BenchBackend::Gpu, BenchBackend::Cpu],
+            };
+            let threads = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())).max(1);
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a thread pool");
+            let opts =
+                BenchOptions { backends, factors, steps, warmup, out, adapter, workgroup, cpu_limit_s: cpu_limit };
+            match pool.install(|| bench(&loaded, &opts)) {
+                Ok(rows) => {
+                    print!("{}", table(&rows));
+                    println!("wrote {} and {}", opts.out.display(), opts.out.with_extension("svg").display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}. The CPU backend runs everywhere: --backend cpu");
+                    ExitCode::from(1)
+                }
+            }
         }
         Command::Run { case, out, backend, adapter, profile, workgroup, set, threads, force, quiet } => {
             let loaded = match Case::load(&case, &set) {

@@ -149,3 +149,33 @@ fn bad_cases_are_refused_with_the_field_named() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("no-such-case.toml"));
 }
+
+/// The benchmark runs both backends at two tiny sizes and writes its CSV and plot (a smoke test:
+/// no timing is asserted).
+#[test]
+fn bench_smoke_test_writes_csv_and_plot() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("bench.csv");
+    let o = sloshsph()
+        .args(["bench", "--backend", "both", "--factors", "1,2", "--steps", "4", "--warmup", "2", "--out"])
+        .arg(&csv)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    for col in
+        ["backend", "particles", "particle_steps_per_second", "mean_neighbours", "gpu_bytes_per_particle", "force_us"]
+    {
+        assert!(header.contains(&col), "missing {col}");
+    }
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 4, "{text}");
+    assert!(rows.iter().filter(|r| r.starts_with("gpu,")).count() == 2);
+    assert!(rows.iter().filter(|r| r.starts_with("cpu,")).count() == 2);
+    // 1 886 particles at k = 1 and 6 236 at k = 2 (fluid 50·25·k², walls of 3 layers).
+    assert!(rows.iter().any(|r| r.contains(",1886,")) && rows.iter().any(|r| r.contains(",6236,")));
+    let svg = std::fs::read_to_string(dir.path().join("bench.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("particles"));
+}

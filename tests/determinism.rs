@@ -40,3 +40,35 @@ fn one_and_two_threads_are_bit_identical_after_100_steps() {
     let c = run(1, 0);
     assert_ne!(bits2(&a.0), bits2(&c.0));
 }
+
+/// The CPU backend's listed formulation (one grid walk, neighbour lists) gives the bits of the
+/// twins as written (three grid walks), step after step.
+#[test]
+fn listed_formulation_equals_the_twins() {
+    use sloshsph::cpu::{CpuMode, CpuSolver};
+    use sloshsph::setup::Setup;
+    let case = common::paper(&["time.settling=0.05"]).case;
+    let sim = Simulation::cpu(&case);
+    let setup = Setup::from_case(&case);
+    let mk = |mode| {
+        let mut s = CpuSolver::new(sim.params, setup.pos.clone(), setup.vel.clone(), setup.kind.clone());
+        s.mode = mode;
+        s
+    };
+    let (mut a, mut b) = (mk(CpuMode::Twin), mk(CpuMode::Listed));
+    for k in 0..150 {
+        let t = k as f64 * case.dt();
+        let [fx, fy] = sloshsph::excitation::body_force(&case, t);
+        let body = [fx as f32, fy as f32];
+        a.compute(body).unwrap();
+        b.compute(body).unwrap();
+        assert_eq!(bits1(&a.state.rho_sum), bits1(&b.state.rho_sum), "density, step {k}");
+        assert_eq!(bits1(&a.state.rho), bits1(&b.state.rho), "reset density, step {k}");
+        let sa: Vec<f32> = a.state.stress.iter().flatten().copied().collect();
+        let sb: Vec<f32> = b.state.stress.iter().flatten().copied().collect();
+        assert_eq!(bits1(&sa), bits1(&sb), "stress, step {k}");
+        assert_eq!(bits2(&a.state.acc), bits2(&b.state.acc), "acceleration, step {k}");
+        a.advance();
+        b.advance();
+    }
+}

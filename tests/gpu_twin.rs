@@ -3,7 +3,7 @@
 
 use sloshsph::backend::{Backend, CpuBackend};
 use sloshsph::case::Case;
-use sloshsph::cpu::{CpuSolver, StepProbes, grid_scan};
+use sloshsph::cpu::{CpuMode, CpuSolver, StepProbes, grid_scan};
 use sloshsph::gpu::context::{GpuContext, open};
 use sloshsph::gpu::pipelines::scan_pass;
 use sloshsph::gpu::scan::GpuScan;
@@ -126,7 +126,11 @@ fn each_pass_matches_its_cpu_twin_on_random_input() {
     for (n, seed) in [(3000usize, 1u64), (777, 2)] {
         let (p, pos, vel, kind, watched) = random_particles(n, seed);
         let mut gpu = GpuSolver::new(device(), p, &pos, &vel, &kind, &watched, 8, DEFAULT_WORKGROUP);
-        let mut cpu = CpuBackend::new(CpuSolver::new(p, pos.clone(), vel.clone(), kind.clone()), watched.clone());
+        // The twins as written (the CPU backend's listed formulation is checked against them in
+        // tests/determinism.rs).
+        let mut twin = CpuSolver::new(p, pos.clone(), vel.clone(), kind.clone());
+        twin.mode = CpuMode::Twin;
+        let mut cpu = CpuBackend::new(twin, watched.clone());
         let bodies = [[0.3f32, -9.8f32]];
         let (mut pg, mut pc) = (vec![], vec![]);
         gpu.compute_steps(&bodies, &mut pg).unwrap();

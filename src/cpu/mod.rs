@@ -11,6 +11,7 @@ pub mod grid_count;
 pub mod grid_scan;
 pub mod grid_scatter;
 pub mod leapfrog;
+pub mod listed;
 pub mod neighbours;
 pub mod probes;
 pub mod reorder;
@@ -52,9 +53,21 @@ pub struct CpuState {
     /// (σxx, σyy, σxy, p)
     pub stress: Vec<[f32; 4]>,
     pub acc: Vec<[f32; 2]>,
+    /// Neighbour lists and m/ρ of the listed formulation.
+    pub lists: listed::NeighbourLists,
+    pub vol: Vec<f32>,
     // Scratch for reorder.
     scratch2: Vec<[f32; 2]>,
     scratch1: Vec<u32>,
+}
+
+/// How the three neighbour passes run on the CPU.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CpuMode {
+    /// The twins as written: each pass walks the grid (the reference the shaders mirror).
+    Twin,
+    /// One grid walk per step that keeps neighbour lists (`listed`); same bits, faster.
+    Listed,
 }
 
 /// The CPU solver: state plus parameters, stepping in the pass order of the GPU.
@@ -62,6 +75,9 @@ pub struct CpuState {
 pub struct CpuSolver {
     pub params: SimParams,
     pub state: CpuState,
+    pub mode: CpuMode,
+    /// Seconds spent per pass (names of `gpu::PASS_NAMES`) and steps timed, when profiling.
+    pub timers: Option<(Vec<f64>, u64)>,
     /// True until the first leap-frog step (which kicks by dt/2).
     pub first_step: bool,
 }
@@ -89,10 +105,12 @@ impl CpuSolver {
             rho: vec![0.0; n],
             stress: vec![[0.0; 4]; n],
             acc: vec![[0.0; 2]; n],
+            lists: listed::NeighbourLists::default(),
+            vol: vec![0.0; n],
             scratch2: vec![[0.0; 2]; n],
             scratch1: vec![0; n],
         };
-        CpuSolver { params, state, first_step: true }
+        CpuSolver { params, state, mode: CpuMode::Listed, timers: None, first_step: true }
     }
 
     /// Bins, sorts and reorders the particles, then computes densities, stresses and
@@ -100,11 +118,16 @@ impl CpuSolver {
     pub fn compute(&mut self, body: [f32; 2]) -> Result<(), OutsideGrid> {
         let p = &self.params;
         let s = &mut self.state;
+        let mut clock = PassClock::start(self.timers.is_some());
         grid_count(p, &s.pos, &mut s.cell, &mut s.cell_count)
             .map_err(|e| OutsideGrid { index: s.id[e.index] as usize, ..e })?;
+        clock.lap(1);
         grid_scan(&s.cell_count, &mut s.cell_start);
+        clock.lap(2);
         grid_scatter(&s.cell, &s.cell_start, &mut s.cursor, &mut s.sorted);
+        clock.lap(3);
         cell_sort(&s.cell_start, &s.id, &mut s.sorted);
+        clock.lap(4);
         for arr in [&mut s.pos, &mut s.vel, &mut s.vpred] {
             reorder(&s.sorted, arr, &mut s.scratch2);
             std::mem::swap(arr, &mut s.scratch2);
@@ -116,14 +139,42 @@ impl CpuSolver {
         for (k, &i) in s.id.iter().enumerate() {
             s.index_of_id[i as usize] = k as u32;
         }
-        density(p, &s.cell_start, &s.pos, &mut s.rho_sum);
-        surface_eos_strain(p, &s.cell_start, &s.pos, &s.vpred, &s.rho_sum, &mut s.rho, &mut s.stress);
-        force(p, &s.cell_start, &s.pos, &s.vpred, &s.kind, &s.rho, &s.stress, body, &mut s.acc);
+        clock.lap(5);
+        match self.mode {
+            CpuMode::Twin => {
+                density(p, &s.cell_start, &s.pos, &mut s.rho_sum);
+                clock.lap(6);
+                surface_eos_strain(p, &s.cell_start, &s.pos, &s.vpred, &s.rho_sum, &mut s.rho, &mut s.stress);
+                clock.lap(7);
+                force(p, &s.cell_start, &s.pos, &s.vpred, &s.kind, &s.rho, &s.stress, body, &mut s.acc);
+                clock.lap(8);
+            }
+            CpuMode::Listed => {
+                listed::density_listed(p, &s.cell_start, &s.pos, &mut s.lists, &mut s.rho_sum);
+                listed::volumes(p, &s.rho_sum, &mut s.vol);
+                clock.lap(6);
+                listed::surface_eos_strain_listed(
+                    p,
+                    &s.lists,
+                    &s.pos,
+                    &s.vpred,
+                    &s.rho_sum,
+                    &s.vol,
+                    &mut s.rho,
+                    &mut s.stress,
+                );
+                clock.lap(7);
+                listed::force_listed(p, &s.lists, &s.pos, &s.vpred, &s.kind, &s.rho, &s.stress, body, &mut s.acc);
+                clock.lap(8);
+            }
+        }
+        clock.add_to(&mut self.timers);
         Ok(())
     }
 
     /// The probes of the state last computed.
-    pub fn probe(&self, watched: &[u32], out: &mut StepProbes) {
+    pub fn probe(&mut self, watched: &[u32], out: &mut StepProbes) {
+        let mut clock = PassClock::start(self.timers.is_some());
         let s = &self.state;
         probes(
             &self.params,
@@ -138,13 +189,18 @@ impl CpuSolver {
             &s.stress,
             out,
         );
+        clock.lap(9);
+        clock.add_to(&mut self.timers);
     }
 
     /// Advances positions and velocities by one leap-frog step with the accelerations last computed.
     pub fn advance(&mut self) {
+        let mut clock = PassClock::start(self.timers.is_some());
         let s = &mut self.state;
         leapfrog(&self.params, self.first_step, &s.kind, &s.acc, &mut s.pos, &mut s.vel, &mut s.vpred);
         self.first_step = false;
+        clock.lap(0);
+        clock.add_to(&mut self.timers);
     }
 
     /// A copy of one per-particle array in id order.
@@ -154,5 +210,36 @@ impl CpuSolver {
             out[i as usize] = arr[k];
         }
         out
+    }
+}
+
+/// Wall-clock time per pass, indexed like `gpu::PASS_NAMES` (when profiling).
+struct PassClock {
+    last: Option<std::time::Instant>,
+    laps: [f64; 10],
+}
+
+impl PassClock {
+    fn start(on: bool) -> Self {
+        PassClock { last: on.then(std::time::Instant::now), laps: [0.0; 10] }
+    }
+
+    fn lap(&mut self, pass: usize) {
+        if let Some(t) = self.last {
+            let now = std::time::Instant::now();
+            self.laps[pass] += (now - t).as_secs_f64();
+            self.last = Some(now);
+        }
+    }
+
+    fn add_to(&self, timers: &mut Option<(Vec<f64>, u64)>) {
+        if let Some((sum, steps)) = timers {
+            for (s, l) in sum.iter_mut().zip(self.laps) {
+                *s += l;
+            }
+            if self.laps[1] > 0.0 {
+                *steps += 1;
+            }
+        }
     }
 }
