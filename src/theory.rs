@@ -17,6 +17,8 @@
 //! - Above the still level (y > H) all three terms are taken as 0: the theory is linear about
 //!   the still surface.
 
+pub mod linear;
+
 /// Which side wall.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Side {
@@ -177,7 +179,7 @@ mod tests {
         let right = t.convective(0.1, 0.5, 0.5);
         assert!((right - 408.333).abs() < 0.01, "{right}");
         assert!((t.convective(0.1, -0.5, 0.5) + right).abs() < 1e-9);
-        // ω of the paper's tank: 5.336 rad/s by Housner, against 5.313 from ω² = g k tanh(kH).
+        // ω of the paper's tank: 5.336 rad/s by Housner, against 5.314 from ω² = g k tanh(kH).
         assert!((t.convective_omega2().sqrt() - 5.3360).abs() < 1e-3);
     }
 
