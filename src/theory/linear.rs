@@ -52,7 +52,7 @@ impl LinearTank {
     /// cₙ, the cosine coefficient of x on the tank.
     pub fn c(&self, n: usize) -> f64 {
         let nn = (n * n) as f64;
-        let sign = if n % 2 == 0 { 1.0 } else { -1.0 };
+        let sign = if n.is_multiple_of(2) { 1.0 } else { -1.0 };
         2.0 * self.width / (nn * std::f64::consts::PI * std::f64::consts::PI) * (sign - 1.0)
     }
 
