@@ -67,9 +67,14 @@ enum Command {
         /// Print nothing but errors.
         #[arg(long)]
         quiet: bool,
+        /// Write the report (`sloshsph report`) at the end of the run.
+        #[arg(long)]
+        report: bool,
     },
     /// List the adapters wgpu sees, with backend and device type.
     Adapters,
+    /// Write RUN_DIR/report/: the paper's figures and a table of numbers from a finished run.
+    Report { run_dir: PathBuf },
     /// Particle-steps per second of each backend on the paper's tank refined by factors k.
     Bench {
         /// The case to refine.
@@ -148,7 +153,17 @@ fn main() -> ExitCode {
                 }
             }
         }
-        Command::Run { case, out, backend, adapter, profile, workgroup, set, threads, force, quiet } => {
+        Command::Report { run_dir } => match sloshsph::report::report(&run_dir) {
+            Ok(p) => {
+                println!("wrote {}", p.display());
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(1)
+            }
+        },
+        Command::Run { case, out, backend, adapter, profile, workgroup, set, threads, force, quiet, report } => {
             let loaded = match Case::load(&case, &set) {
                 Ok(l) => l,
                 Err(e) => {
@@ -176,7 +191,18 @@ fn main() -> ExitCode {
             };
             let opts = RunOptions { out_dir, force, quiet, threads, backend };
             match pool.install(|| run_case(&loaded, &opts)) {
-                Ok(s) if s.status == "completed" => ExitCode::SUCCESS,
+                Ok(s) if s.status == "completed" => {
+                    if report {
+                        match sloshsph::report::report(&opts.out_dir) {
+                            Ok(p) => eprintln!("report: {}", p.display()),
+                            Err(e) => {
+                                eprintln!("error: the run completed but its report failed: {e}");
+                                return ExitCode::from(1);
+                            }
+                        }
+                    }
+                    ExitCode::SUCCESS
+                }
                 Ok(s) => {
                     eprintln!("error: {}", s.message.unwrap_or_default());
                     ExitCode::from(1)

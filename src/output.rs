@@ -48,7 +48,7 @@ pub fn prepare_dir(dir: &Path, force: bool) -> Result<(), String> {
 }
 
 /// One row of `timeseries.csv`.
-#[derive(Clone, Debug, Serialize, PartialEq)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
 pub struct TimeseriesRow {
     pub step: u64,
     pub t: f64,
