@@ -28,6 +28,29 @@ enum Backend {
     Cpu,
 }
 
+#[derive(Subcommand)]
+enum Study {
+    /// Run CASE at dx/k for each k and compare the wave heights and wall loads with the finest.
+    Spacing {
+        case: PathBuf,
+        #[arg(long, value_delimiter = ',', default_value = "1,2,4")]
+        factors: Vec<u32>,
+        /// Output directory (default: the case's output.directory + "-spacing").
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[arg(long, value_enum, default_value = "auto")]
+        backend: Backend,
+        /// Override a case field (as for `run`).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Replace the run files of earlier studies in the output directory.
+        #[arg(long)]
+        force: bool,
+        #[arg(long)]
+        quiet: bool,
+    },
+}
+
 #[derive(Clone, Copy, ValueEnum)]
 enum BenchWhich {
     Gpu,
@@ -73,6 +96,11 @@ enum Command {
     },
     /// List the adapters wgpu sees, with backend and device type.
     Adapters,
+    /// Studies: `study spacing CASE --factors 1,2,4`.
+    Study {
+        #[command(subcommand)]
+        study: Study,
+    },
     /// Write RUN_DIR/report/: the paper's figures and a table of numbers from a finished run.
     Report { run_dir: PathBuf },
     /// Particle-steps per second of each backend on the paper's tank refined by factors k.
@@ -149,6 +177,37 @@ fn main() -> ExitCode {
                 }
                 Err(e) => {
                     eprintln!("error: {e}. The CPU backend runs everywhere: --backend cpu");
+                    ExitCode::from(1)
+                }
+            }
+        }
+        Command::Study { study: Study::Spacing { case, factors, out, backend, set, force, quiet } } => {
+            let loaded = match Case::load(&case, &set) {
+                Ok(l) => l,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            if factors.is_empty() || factors.contains(&0) {
+                eprintln!("error: --factors must be positive integers, e.g. 1,2,4");
+                return ExitCode::from(2);
+            }
+            let backend = match backend {
+                Backend::Auto => BackendChoice::Auto { adapter: None },
+                Backend::Gpu => {
+                    BackendChoice::Gpu { adapter: None, profile: false, workgroup: sloshsph::gpu::DEFAULT_WORKGROUP }
+                }
+                Backend::Cpu => BackendChoice::Cpu,
+            };
+            let out = out.unwrap_or_else(|| PathBuf::from(format!("{}-spacing", loaded.case.output.directory)));
+            match sloshsph::study::spacing(&loaded, &factors, &out, &backend, force, quiet) {
+                Ok(p) => {
+                    println!("wrote {}", p.display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
                     ExitCode::from(1)
                 }
             }

@@ -179,3 +179,35 @@ fn bench_smoke_test_writes_csv_and_plot() {
     let svg = std::fs::read_to_string(dir.path().join("bench.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("particles"));
 }
+
+/// The spacing study runs the case at each factor and writes its table and overlays.
+#[test]
+fn spacing_study_smoke_test() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("study");
+    let o = sloshsph()
+        .args([
+            "study",
+            "spacing",
+            "cases/ono2007-sloshing.toml",
+            "--factors",
+            "1,2",
+            "--backend",
+            "cpu",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&out)
+        .args(["--set", "time.end=0.3", "--set", "time.settling=0.1", "--set", "output.snapshot_interval=0"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let md = std::fs::read_to_string(out.join("spacing.md")).unwrap();
+    assert!(md.lines().any(|l| l.starts_with("| 1 | 0.02 | 1886 |")), "{md}");
+    assert!(md.lines().any(|l| l.starts_with("| 2 | 0.01 | 6236 |")), "{md}");
+    // Against itself the finest run differs by exactly zero.
+    assert!(md.lines().any(|l| l.starts_with("| 2 |") && l.contains("| 0.0000 | 0.0 | 0.0 |")), "{md}");
+    for f in ["spacing_eta_left.png", "spacing_force_left.png", "k1/timeseries.csv", "k2/summary.json"] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+}

@@ -1,0 +1,124 @@
+//! `sloshsph study spacing CASE --factors 1,2,4`: the case at dx/k for each k (h scaled with dx;
+//! a fixed dt scaled by 1/k so the acoustic Courant number stays, a "cfl" dt by its rule), each
+//! run in OUT/k<k>/, then an overlay of the wave-height histories and wall loads and a table of
+//! differences against the finest run in OUT/spacing.md.
+
+use crate::case::{Case, LoadedCase, TimeStep};
+use crate::output::TimeseriesRow;
+use crate::plot::{self, Line};
+use crate::run::{RunOptions, run_case};
+use crate::simulation::BackendChoice;
+use plotters::style::RGBColor;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+const COLOURS: [RGBColor; 5] = [
+    RGBColor(30, 90, 200),
+    RGBColor(210, 40, 40),
+    RGBColor(20, 150, 60),
+    RGBColor(140, 60, 170),
+    RGBColor(220, 140, 0),
+];
+
+/// The case refined by k.
+pub fn refine(case: &Case, k: u32) -> Result<Case, String> {
+    let mut c = case.clone();
+    c.particles.spacing = case.particles.spacing / k as f64;
+    if let TimeStep::Fixed(dt) = case.time.dt {
+        c.time.dt = TimeStep::Fixed(dt / k as f64);
+    }
+    c.name = format!("{} (dx/{k})", case.name);
+    c.validate().map_err(|(f, m)| format!("refined by {k}: field `{f}`: {m}"))?;
+    Ok(c)
+}
+
+fn read_rows(dir: &Path) -> Result<Vec<TimeseriesRow>, String> {
+    let path = dir.join("timeseries.csv");
+    let mut r = csv::Reader::from_path(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    r.deserialize().map(|row| row.map_err(|e| format!("{}: {e}", path.display()))).collect()
+}
+
+/// Runs the study; returns the path of spacing.md.
+pub fn spacing(
+    base: &LoadedCase,
+    factors: &[u32],
+    out: &Path,
+    backend: &BackendChoice,
+    force: bool,
+    quiet: bool,
+) -> Result<PathBuf, String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let mut runs = Vec::new();
+    for &k in factors {
+        let case = refine(&base.case, k)?;
+        let dir = out.join(format!("k{k}"));
+        let loaded = LoadedCase { case: case.clone(), ..base.clone() };
+        let opts = RunOptions {
+            out_dir: dir.clone(),
+            force,
+            quiet,
+            threads: rayon::current_num_threads(),
+            backend: backend.clone(),
+        };
+        let s = run_case(&loaded, &opts).map_err(|e| e.to_string())?;
+        if s.status != "completed" {
+            return Err(format!("dx/{k}: {}", s.message.unwrap_or_default()));
+        }
+        runs.push((k, case, s.counts.total, s.wall_seconds, read_rows(&dir)?));
+    }
+    let finest = runs.iter().max_by_key(|r| r.0).expect("at least one factor");
+    let (kf, _, _, _, fine_rows) = (finest.0, &finest.1, finest.2, finest.3, &finest.4);
+    let ts = base.case.time.settling;
+    let mut md = String::new();
+    let _ = writeln!(md, "# Spacing study: {}\n", base.case.name);
+    let _ = writeln!(
+        md,
+        "Differences against the finest run (dx/{kf}) over the shaking (t ≥ {ts} s), on the common output times.\n"
+    );
+    let _ = writeln!(
+        md,
+        "| k | dx (m) | particles | wall time (s) | RMS Δη_left (m) | RMS Δforce_left (N/m) | RMS Δforce_right (N/m) | peak \\|η_left\\| (m) |\n|---|---|---|---|---|---|---|---|"
+    );
+    for (k, case, n, wall, rows) in &runs {
+        let (mut se, mut sl, mut sr, mut c) = (0.0, 0.0, 0.0, 0.0);
+        for r in rows.iter().filter(|r| r.t >= ts) {
+            if let Some(f) = fine_rows.iter().find(|f| (f.t - r.t).abs() < 1e-9) {
+                se += (r.eta_left - f.eta_left).powi(2);
+                sl += (r.force_left - f.force_left).powi(2);
+                sr += (r.force_right - f.force_right).powi(2);
+                c += 1.0;
+            }
+        }
+        let rms = |s: f64| if c > 0.0 { (s / c).sqrt() } else { f64::NAN };
+        let peak = rows.iter().filter(|r| r.t >= ts).fold(0.0f64, |m, r| m.max(r.eta_left.abs()));
+        let _ = writeln!(
+            md,
+            "| {k} | {} | {n} | {wall:.1} | {:.4} | {:.1} | {:.1} | {peak:.4} |",
+            case.particles.spacing,
+            rms(se),
+            rms(sl),
+            rms(sr)
+        );
+    }
+    let series = |f: &dyn Fn(&TimeseriesRow) -> f64| -> Vec<(u32, Vec<(f64, f64)>)> {
+        runs.iter().map(|(k, _, _, _, rows)| (*k, rows.iter().map(|r| (r.t, f(r))).collect())).collect()
+    };
+    for (file, title, unit, data) in [
+        ("spacing_eta_left.png", "wave height at the left wall", "η (m)", series(&|r| r.eta_left)),
+        ("spacing_force_left.png", "load on the left wall", "N/m", series(&|r| r.force_left)),
+        ("spacing_force_right.png", "load on the right wall", "N/m", series(&|r| r.force_right)),
+    ] {
+        let labels: Vec<String> = data.iter().map(|(k, _)| format!("dx/{k}")).collect();
+        let lines: Vec<Line> = data
+            .into_iter()
+            .zip(&labels)
+            .enumerate()
+            .map(|(i, ((_, pts), label))| Line { label, points: pts, color: COLOURS[i % COLOURS.len()] })
+            .collect();
+        plot::lines(&out.join(file), &format!("Spacing study: {title}"), "t (s)", unit, &lines)?;
+        let _ = writeln!(md, "\n![{file}]({file})");
+    }
+    let path = out.join("spacing.md");
+    std::fs::write(&path, md).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    Ok(path)
+}

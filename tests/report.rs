@@ -1,0 +1,99 @@
+//! The report on a short run: every figure is written, and table values recomputed here from the
+//! CSV files agree with report.md.
+
+use std::path::Path;
+use std::process::Command;
+
+fn table_value(md: &str, key: &str) -> String {
+    let line =
+        md.lines().find(|l| l.starts_with(&format!("| {key} |"))).unwrap_or_else(|| panic!("no row {key:?} in\n{md}"));
+    line.split('|').nth(2).unwrap().trim().to_string()
+}
+
+fn csv_rows(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(str::to_string).collect();
+    (header, lines.map(|l| l.split(',').map(str::to_string).collect()).collect())
+}
+
+fn col(header: &[String], name: &str) -> usize {
+    header.iter().position(|h| h == name).unwrap()
+}
+
+#[test]
+fn report_writes_every_figure_and_numbers_that_recompute() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    // Settling cut to 0.2 s; the run reaches 7 s of shaking, with snapshots every 0.2 s.
+    let st = Command::new(env!("CARGO_BIN_EXE_sloshsph"))
+        .args(["run", "cases/ono2007-sloshing.toml", "--backend", "cpu", "--quiet", "--report", "--out"])
+        .arg(&out)
+        .args(["--set", "time.settling=0.2", "--set", "time.end=7.25", "--set", "output.snapshot_interval=0.2"])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let rep = out.join("report");
+    for f in [
+        "fig3_hydrostatic_field.png",
+        "fig4_hydrostatic_scatter.png",
+        "fig5_wave_height.png",
+        "fig6_pressure_3s.png",
+        "fig6_pressure_7s.png",
+        "fig7_housner_3s.png",
+        "fig7_housner_7s.png",
+        "fig8_wall_load_left.png",
+        "fig8_wall_load_right.png",
+    ] {
+        let bytes = std::fs::read(rep.join(f)).unwrap_or_else(|_| panic!("{f} missing"));
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{f} is not a PNG");
+        assert!(bytes.len() > 5_000, "{f} is suspiciously small");
+    }
+    let md = std::fs::read_to_string(rep.join("report.md")).unwrap();
+    for f in ["fig3", "fig5", "fig8_wall_load_left"] {
+        assert!(md.contains(&format!("]({f}")), "report.md does not embed {f}");
+    }
+
+    // Fig. 4 from the snapshot at the end of settling (step 200): depth below the mean column top.
+    let (h, rows) = csv_rows(&out.join("particles/000200.csv"));
+    let (cx, cy, cp, ck) = (col(&h, "x"), col(&h, "y"), col(&h, "p"), col(&h, "kind"));
+    let fluid: Vec<(f64, f64, f64)> = rows
+        .iter()
+        .filter(|r| r[ck] == "fluid")
+        .map(|r| (r[cx].parse().unwrap(), r[cy].parse().unwrap(), r[cp].parse().unwrap()))
+        .collect();
+    let mut top = [f64::NEG_INFINITY; 25];
+    for &(x, y, _) in &fluid {
+        let c = ((x / 0.04).floor().max(0.0) as usize).min(24);
+        top[c] = top[c].max(y);
+    }
+    let level = top.iter().sum::<f64>() / 25.0 + 0.01;
+    let pts: Vec<(f64, f64)> = fluid.iter().map(|&(_, y, p)| (1000.0 * 9.8 * (level - y), p)).collect();
+    let n = pts.len() as f64;
+    let mx = pts.iter().map(|p| p.0).sum::<f64>() / n;
+    let my = pts.iter().map(|p| p.1).sum::<f64>() / n;
+    let slope =
+        pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>() / pts.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
+    let reported: f64 = table_value(&md, "Fig. 4 slope of p_SPH on ρgh").parse().unwrap();
+    assert!((reported - slope).abs() < 1e-4, "slope {reported} against {slope}");
+
+    // First forcing period's peak-to-peak ratio on the left wall from timeseries.csv.
+    let (h, rows) = csv_rows(&out.join("timeseries.csv"));
+    let (ct, cf, chf) = (col(&h, "t"), col(&h, "force_left"), col(&h, "housner_force_left"));
+    let period = 2.0 * std::f64::consts::PI / 5.311;
+    let seg: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| {
+            let t: f64 = r[ct].parse().unwrap();
+            (0.2..0.2 + period).contains(&t)
+        })
+        .map(|r| (r[cf].parse().unwrap(), r[chf].parse().unwrap()))
+        .collect();
+    let p2p = |f: &dyn Fn(&(f64, f64)) -> f64| {
+        seg.iter().map(f).fold(f64::MIN, f64::max) - seg.iter().map(f).fold(f64::MAX, f64::min)
+    };
+    let ratio = p2p(&|r| r.0) / p2p(&|r| r.1);
+    let line = md.lines().find(|l| l.starts_with("| left | 1 |")).expect("a first-period row");
+    let reported: f64 = line.split('|').nth(5).unwrap().trim().parse().unwrap();
+    assert!((reported - ratio).abs() < 1e-3, "p2p ratio {reported} against {ratio}");
+}
