@@ -28,6 +28,16 @@ enum Backend {
     Cpu,
 }
 
+impl Backend {
+    fn choice(self, adapter: Option<String>, profile: bool, workgroup: u32) -> BackendChoice {
+        match self {
+            Backend::Auto => BackendChoice::Auto { adapter },
+            Backend::Gpu => BackendChoice::Gpu { adapter, profile, workgroup },
+            Backend::Cpu => BackendChoice::Cpu,
+        }
+    }
+}
+
 #[derive(Subcommand)]
 enum Study {
     /// Run CASE at dx/k for each k and compare the wave heights and wall loads with the finest.
@@ -243,11 +253,7 @@ fn main() -> ExitCode {
                 }
             };
             let out_dir = out.unwrap_or_else(|| PathBuf::from(&loaded.case.output.directory));
-            let backend = match backend {
-                Backend::Auto => BackendChoice::Auto { adapter },
-                Backend::Gpu => BackendChoice::Gpu { adapter, profile, workgroup },
-                Backend::Cpu => BackendChoice::Cpu,
-            };
+            let backend = backend.choice(adapter, profile, workgroup);
             let opts = RunOptions { out_dir, force, quiet, threads, backend };
             match pool.install(|| run_case(&loaded, &opts)) {
                 Ok(s) if s.status == "completed" => {

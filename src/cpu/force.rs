@@ -22,6 +22,31 @@ pub fn artificial_viscosity(p: &SimParams, vdotx: f32, r2: f32, rho_i: f32, rho_
     }
 }
 
+/// One pair's term of eq (9): mⱼ [(σᵢ + σⱼ)/(ρᵢρⱼ) − Πᵢⱼ δ] · ∇ᵢWᵢⱼ, with ∇ᵢWᵢⱼ = g (dx, dy).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn pair_acceleration(
+    p: &SimParams,
+    g: f32,
+    dx: f32,
+    dy: f32,
+    r2: f32,
+    vdotx: f32,
+    rho_i: f32,
+    rho_j: f32,
+    si: [f32; 4],
+    sj: [f32; 4],
+) -> [f32; 2] {
+    let gx = g * dx;
+    let gy = g * dy;
+    let inv = 1.0 / (rho_i * rho_j);
+    let txx = (si[0] + sj[0]) * inv;
+    let tyy = (si[1] + sj[1]) * inv;
+    let txy = (si[2] + sj[2]) * inv;
+    let pi = artificial_viscosity(p, vdotx, r2, rho_i, rho_j);
+    [p.mass * ((txx - pi) * gx + txy * gy), p.mass * (txy * gx + (tyy - pi) * gy)]
+}
+
 #[allow(clippy::too_many_arguments)]
 pub fn force(
     p: &SimParams,
@@ -52,18 +77,10 @@ pub fn force(
             let r2 = dx * dx + dy * dy;
             if r2 < p.support2 {
                 let g = k.grad_w_over_r(r2.sqrt());
-                let gx = g * dx;
-                let gy = g * dy;
-                let rho_j = rho[j];
-                let sj = stress[j];
-                let inv = 1.0 / (rho_i * rho_j);
-                let txx = (si[0] + sj[0]) * inv;
-                let tyy = (si[1] + sj[1]) * inv;
-                let txy = (si[2] + sj[2]) * inv;
                 let vdotx = (vxi - vpred[j][0]) * dx + (vyi - vpred[j][1]) * dy;
-                let pi = artificial_viscosity(p, vdotx, r2, rho_i, rho_j);
-                ax += p.mass * ((txx - pi) * gx + txy * gy);
-                ay += p.mass * (txy * gx + (tyy - pi) * gy);
+                let [fx, fy] = pair_acceleration(p, g, dx, dy, r2, vdotx, rho_i, rho[j], si, stress[j]);
+                ax += fx;
+                ay += fy;
             }
         });
         *out = [ax + body[0], ay + body[1]];

@@ -10,9 +10,9 @@
 //! The lists live in blocks of `BLOCK` particles, each block's storage reused from step to step,
 //! so a step allocates nothing once the lists have reached their working size.
 
-use super::force::artificial_viscosity;
+use super::force::pair_acceleration;
 use super::neighbours::{cell_coords, for_each_in_block};
-use super::surface_eos_strain::eos;
+use super::surface_eos_strain::reset_and_stress;
 use crate::params::{KIND_WALL, SimParams};
 use rayon::prelude::*;
 
@@ -129,15 +129,7 @@ pub fn surface_eos_strain_listed(
                     dyx += v * dvx * gy;
                     dyy += v * dvy * gy;
                 }
-                let r = if shepard < p.fs_beta { p.rho0 } else { rho_sum[i] };
-                let pr = eos(p, r);
-                let div = dxx + dyy;
-                let third = div * p.two_thirds;
-                let vxx = 2.0 * dxx - third;
-                let vyy = 2.0 * dyy - third;
-                let vxy = dxy + dyx;
-                rho_out[kk] = r;
-                s_out[kk] = [p.viscosity * vxx - pr, p.viscosity * vyy - pr, p.viscosity * vxy, pr];
+                (rho_out[kk], s_out[kk]) = reset_and_stress(p, shepard, rho_sum[i], [dxx, dxy, dyx, dyy]);
             }
         },
     );
@@ -173,19 +165,10 @@ pub fn force_listed(
                 let dx = xi - pos[j][0];
                 let dy = yi - pos[j][1];
                 let r2 = dx * dx + dy * dy;
-                let g = blk.g[e];
-                let gx = g * dx;
-                let gy = g * dy;
-                let rho_j = rho[j];
-                let sj = stress[j];
-                let inv = 1.0 / (rho_i * rho_j);
-                let txx = (si[0] + sj[0]) * inv;
-                let tyy = (si[1] + sj[1]) * inv;
-                let txy = (si[2] + sj[2]) * inv;
                 let vdotx = (vxi - vpred[j][0]) * dx + (vyi - vpred[j][1]) * dy;
-                let pi = artificial_viscosity(p, vdotx, r2, rho_i, rho_j);
-                ax += p.mass * ((txx - pi) * gx + txy * gy);
-                ay += p.mass * (txy * gx + (tyy - pi) * gy);
+                let [fx, fy] = pair_acceleration(p, blk.g[e], dx, dy, r2, vdotx, rho_i, rho[j], si, stress[j]);
+                ax += fx;
+                ay += fy;
             }
             *o = [ax + body[0], ay + body[1]];
         }

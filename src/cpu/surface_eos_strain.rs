@@ -64,14 +64,21 @@ pub fn surface_eos_strain(
                 dyy += vol * dvy * gy;
             }
         });
-        let r = if shepard < p.fs_beta { p.rho0 } else { rho_sum[i] };
-        let pr = eos(p, r);
-        let div = dxx + dyy;
-        let third = div * p.two_thirds;
-        let vxx = 2.0 * dxx - third;
-        let vyy = 2.0 * dyy - third;
-        let vxy = dxy + dyx;
-        *rho_out = r;
-        *s_out = [p.viscosity * vxx - pr, p.viscosity * vyy - pr, p.viscosity * vxy, pr];
+        (*rho_out, *s_out) = reset_and_stress(p, shepard, rho_sum[i], [dxx, dxy, dyx, dyy]);
     });
+}
+
+/// The end of the pass for one particle: the eq (20) reset, eq (18) and σ = −p δ + μ V from the
+/// velocity-gradient sums d = (∂vx/∂x, ∂vy/∂x, ∂vx/∂y, ∂vy/∂y). Returns (ρ, (σxx, σyy, σxy, p)).
+#[inline(always)]
+pub fn reset_and_stress(p: &SimParams, shepard: f32, rho_sum_i: f32, d: [f32; 4]) -> (f32, [f32; 4]) {
+    let [dxx, dxy, dyx, dyy] = d;
+    let r = if shepard < p.fs_beta { p.rho0 } else { rho_sum_i };
+    let pr = eos(p, r);
+    let div = dxx + dyy;
+    let third = div * p.two_thirds;
+    let vxx = 2.0 * dxx - third;
+    let vyy = 2.0 * dyy - third;
+    let vxy = dxy + dyx;
+    (r, [p.viscosity * vxx - pr, p.viscosity * vyy - pr, p.viscosity * vxy, pr])
 }
