@@ -206,6 +206,29 @@ pub enum ExcitationKind {
     None,
     /// Tank displacement X = A sin(ω (t − t_s)); inertial force A ω² sin(ω (t − t_s)).
     Sinusoid,
+    /// A recorded ground acceleration from a file.
+    Record,
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum RecordFileFormat {
+    /// `time, acc…` with a header line.
+    Csv,
+    /// PEER NGA strong-motion `.AT2`.
+    At2,
+    /// K-NET / KiK-net ASCII.
+    Knet,
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+pub enum RecordUnits {
+    #[serde(rename = "m/s2")]
+    Ms2,
+    #[serde(rename = "g")]
+    G,
+    #[serde(rename = "gal")]
+    Gal,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq, Default)]
@@ -217,6 +240,17 @@ pub struct Excitation {
     pub amplitude: Option<f64>,
     /// Angular frequency ω, rad/s.
     pub omega: Option<f64>,
+    /// Record file (relative paths are relative to the case file).
+    pub file: Option<String>,
+    pub format: Option<RecordFileFormat>,
+    /// CSV: the acceleration column, by header name or 1-based number (default: the second).
+    pub column: Option<String>,
+    /// CSV: "m/s2", "g" or "gal" (AT2 and K-NET files state theirs).
+    pub units: Option<RecordUnits>,
+    /// Multiplies the record.
+    pub scale: Option<f64>,
+    /// Case time at which the record's t = 0 is applied, s (default: time.settling).
+    pub start: Option<f64>,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
@@ -320,7 +354,17 @@ impl Case {
             field: String::new(),
             message: format!("cannot read the case file: {e}"),
         })?;
-        Self::from_text(&file, &text, overrides)
+        let mut loaded = Self::from_text(&file, &text, overrides)?;
+        // A record path is relative to the case file; keep it absolute from here on.
+        if let Some(f) = loaded.case.excitation.file.clone() {
+            let p = Path::new(&f);
+            if p.is_relative() {
+                let base = path.parent().unwrap_or(Path::new("."));
+                loaded.case.excitation.file = Some(base.join(p).display().to_string());
+            }
+        }
+        loaded.check_record()?;
+        Ok(loaded)
     }
 
     /// Parses `text` (named `file` in messages), applies `KEY=VALUE` overrides, validates.
@@ -507,6 +551,38 @@ impl Case {
                     );
                 }
             }
+            ExcitationKind::Record => {
+                if e.file.as_deref().is_none_or(|f| f.trim().is_empty()) {
+                    return err("excitation.file", "is required for kind = \"record\": the record file".into());
+                }
+                if e.format.is_none() {
+                    return err(
+                        "excitation.format",
+                        "is required for kind = \"record\": \"csv\", \"at2\" or \"knet\"".into(),
+                    );
+                }
+                if let Some(s) = e.scale
+                    && !s.is_finite()
+                {
+                    return err("excitation.scale", format!("{s} is not allowed: must be finite"));
+                }
+                let start = e.start.unwrap_or(t.settling);
+                if !(start.is_finite() && start >= 0.0) {
+                    return err("excitation.start", format!("{start} is not allowed: must be ≥ 0 s"));
+                }
+                if start >= t.end {
+                    return err(
+                        "excitation.start",
+                        format!("the record starts at {start} s, not before the end time {} s", t.end),
+                    );
+                }
+                if e.format != Some(RecordFileFormat::Csv) && (e.column.is_some() || e.units.is_some()) {
+                    return err(
+                        "excitation.units",
+                        "column and units apply to CSV records only (AT2 and K-NET files state their units)".into(),
+                    );
+                }
+            }
         }
         let o = &self.output;
         if o.directory.trim().is_empty() {
@@ -598,6 +674,19 @@ pub const MAX_LATTICE_CELLS: f64 = 64.0e6;
 pub const MAX_STEPS: f64 = 1.0e9;
 
 impl LoadedCase {
+    /// Reads the record of a `kind = "record"` case, turning its errors into case errors.
+    pub fn check_record(&self) -> Result<(), CaseError> {
+        if self.case.excitation.kind != ExcitationKind::Record {
+            return Ok(());
+        }
+        crate::excitation::Forcing::from_case(&self.case).map(|_| ()).map_err(|e| CaseError {
+            file: e.file.clone(),
+            line: e.line,
+            field: "excitation.file".into(),
+            message: format!("{} (the record named in {})", e.message, self.file),
+        })
+    }
+
     /// An error about `field`, pointing at its line when the file writes it.
     pub fn error(&self, field: &str, message: String) -> CaseError {
         let set_by_override = self.overrides.iter().any(|o| o.split('=').next().map(str::trim) == Some(field));

@@ -1,22 +1,70 @@
 //! The body force of the tank frame (DESIGN.md §1): gravity and the inertial force of the
-//! shaking.
+//! shaking, evaluated on the host (in f64) for every step.
+//!
+//! - sinusoid: the tank is displaced by X = A sin(ω (t − t_s)) from t_s = `time.settling`, so the
+//!   liquid feels a_x = A ω² sin(ω (t − t_s)); 0 before.
+//! - record: a ground acceleration a_g(t) from a file (`crate::records`), scaled, starting at
+//!   `excitation.start` (default: the settling time); the liquid feels a_x = −scale · a_g(t − start),
+//!   0 before the start and after the end of the record.
 
 use crate::case::{Case, ExcitationKind};
+use crate::records::{Record, RecordError, RecordFormat, Units};
+use std::path::Path;
+use std::sync::Arc;
 
-/// a_x(t): A ω² sin(ω (t − t_s)) for t ≥ t_s (the inertial force of a tank displaced by
-/// X = A sin(ω (t − t_s))), 0 before and without excitation.
-pub fn body_force_x(case: &Case, t: f64) -> f64 {
-    let ts = case.time.settling;
-    match case.excitation.kind {
-        ExcitationKind::None => 0.0,
-        ExcitationKind::Sinusoid => {
-            if t < ts {
-                0.0
-            } else {
-                let a = case.excitation.amplitude.unwrap_or(0.0);
-                let w = case.excitation.omega.unwrap_or(0.0);
-                a * w * w * (w * (t - ts)).sin()
+/// The horizontal forcing of a case, with its record loaded.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Forcing {
+    None,
+    Sinusoid { amplitude: f64, omega: f64, start: f64 },
+    Record { record: Arc<Record>, scale: f64, start: f64 },
+}
+
+impl Forcing {
+    /// Builds the forcing of a validated case, reading its record file if it has one.
+    pub fn from_case(case: &Case) -> Result<Forcing, RecordError> {
+        let e = &case.excitation;
+        Ok(match e.kind {
+            ExcitationKind::None => Forcing::None,
+            ExcitationKind::Sinusoid => Forcing::Sinusoid {
+                amplitude: e.amplitude.unwrap_or(0.0),
+                omega: e.omega.unwrap_or(0.0),
+                start: case.time.settling,
+            },
+            ExcitationKind::Record => {
+                let file = e.file.as_deref().unwrap_or("");
+                let format = match e.format.unwrap_or(crate::case::RecordFileFormat::Csv) {
+                    crate::case::RecordFileFormat::Csv => RecordFormat::Csv,
+                    crate::case::RecordFileFormat::At2 => RecordFormat::At2,
+                    crate::case::RecordFileFormat::Knet => RecordFormat::Knet,
+                };
+                let units = match e.units.unwrap_or(crate::case::RecordUnits::Ms2) {
+                    crate::case::RecordUnits::Ms2 => Units::MetresPerSecond2,
+                    crate::case::RecordUnits::G => Units::G,
+                    crate::case::RecordUnits::Gal => Units::Gal,
+                };
+                let record = Record::read(Path::new(file), format, e.column.as_deref(), units)?;
+                Forcing::Record {
+                    record: Arc::new(record),
+                    scale: e.scale.unwrap_or(1.0),
+                    start: e.start.unwrap_or(case.time.settling),
+                }
             }
+        })
+    }
+
+    /// a_x(t), m/s².
+    pub fn a_x(&self, t: f64) -> f64 {
+        match self {
+            Forcing::None => 0.0,
+            Forcing::Sinusoid { amplitude, omega, start } => {
+                if t < *start {
+                    0.0
+                } else {
+                    amplitude * omega * omega * (omega * (t - start)).sin()
+                }
+            }
+            Forcing::Record { record, scale, start } => -scale * record.at(t - start),
         }
     }
 }
@@ -30,9 +78,4 @@ pub fn gravity(case: &Case, t: f64) -> f64 {
     } else {
         case.gravity
     }
-}
-
-/// The body force (a_x(t), −g(t)).
-pub fn body_force(case: &Case, t: f64) -> [f64; 2] {
-    [body_force_x(case, t), -gravity(case, t)]
 }

@@ -17,6 +17,7 @@ pub mod output;
 pub mod params;
 pub mod plot;
 pub mod probes;
+pub mod records;
 pub mod report;
 pub mod run;
 pub mod setup;

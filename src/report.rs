@@ -11,7 +11,7 @@
 //!   the peak-to-peak ratio per forcing period.
 
 use crate::case::{Case, ExcitationKind};
-use crate::excitation::body_force_x;
+use crate::excitation::Forcing;
 use crate::output::TimeseriesRow;
 use crate::plot::{self, Line};
 use crate::theory::linear::LinearTank;
@@ -191,12 +191,21 @@ pub fn report(run_dir: &Path) -> Result<PathBuf, String> {
 
     let shaking = case.excitation.kind != ExcitationKind::None;
     if shaking {
-        let omega = case.excitation.omega.unwrap_or(1.0);
+        // Per-period tables use the forcing period of a sinusoid, otherwise the first sloshing
+        // period of the tank.
+        let tank = LinearTank { rho, g, depth, width: case.tank.width, modes: 40 };
+        let omega = case
+            .excitation
+            .omega
+            .filter(|_| case.excitation.kind == ExcitationKind::Sinusoid)
+            .unwrap_or(tank.omega2(1).sqrt());
         let period = 2.0 * std::f64::consts::PI / omega;
+        let ts = if case.excitation.kind == ExcitationKind::Record { case.excitation.start.unwrap_or(ts) } else { ts };
         // Linear theory on the run's own steps and forcing.
         let last_step = rows.last().map(|r| r.step).unwrap_or(0);
-        let forcing: Vec<f64> = (0..=last_step).map(|k| body_force_x(&case, k as f64 * dt)).collect();
-        let lin = LinearTank { rho, g, depth, width: case.tank.width, modes: 40 }.response(&forcing, dt);
+        let force = Forcing::from_case(&case).map_err(|e| e.to_string())?;
+        let forcing: Vec<f64> = (0..=last_step).map(|k| force.a_x(k as f64 * dt)).collect();
+        let lin = tank.response(&forcing, dt);
         let settled: Vec<&TimeseriesRow> = rows.iter().filter(|r| r.t >= ts - 0.5 && r.t < ts).collect();
         let zero_l = if settled.is_empty() {
             0.0
@@ -243,7 +252,7 @@ pub fn report(run_dir: &Path) -> Result<PathBuf, String> {
                 &walls,
                 "Pa",
             )?;
-            let a = body_force_x(&case, t);
+            let a = force.a_x(t);
             let pts: Vec<(f64, f64)> =
                 fl.iter().filter(|p| p.y <= depth).map(|p| (p.p, housner.total(a, row.theta, p.x - l, p.y))).collect();
             plot::scatter_one_to_one(

@@ -4,7 +4,7 @@
 use crate::backend::{Backend, CpuBackend, ParticleSnapshot};
 use crate::case::Case;
 use crate::cpu::{CpuSolver, OutsideGrid, StepProbes};
-use crate::excitation::{body_force, body_force_x};
+use crate::excitation::{Forcing, gravity};
 use crate::gpu::{self, GpuSolver};
 use crate::params::SimParams;
 use crate::probes::Columns;
@@ -73,6 +73,7 @@ pub struct Simulation {
     pub housner: Housner,
     /// Steps computed so far; the last computed step is `step − 1`.
     pub step: u64,
+    pub forcing: Forcing,
 }
 
 impl Simulation {
@@ -82,6 +83,7 @@ impl Simulation {
     }
 
     pub fn new(case: &Case, choice: &BackendChoice) -> Result<Self, String> {
+        let forcing = Forcing::from_case(case).map_err(|e| e.to_string())?;
         let setup = Setup::from_case(case);
         let columns = Columns::new(case.tank.width, case.particles.spacing, case.output.wave_strip, case.fluid.depth);
         let mut params = SimParams::new(case, &setup.grid, setup.pos.len());
@@ -139,6 +141,7 @@ impl Simulation {
             columns,
             housner,
             step: 0,
+            forcing,
         })
     }
 
@@ -153,15 +156,15 @@ impl Simulation {
 
     /// The body force a_x at step k.
     pub fn body_x(&self, k: u64) -> f64 {
-        body_force_x(&self.case, self.time_of(k))
+        self.forcing.a_x(self.time_of(k))
     }
 
     /// Computes the next `n` steps (each advanced from the one before), appending their probes.
     pub fn compute_batch(&mut self, n: usize, out: &mut Vec<StepProbes>) -> Result<(), StepError> {
         let bodies: Vec<[f32; 2]> = (0..n as u64)
             .map(|k| {
-                let [fx, fy] = body_force(&self.case, self.time_of(self.step + k));
-                [fx as f32, fy as f32]
+                let t = self.time_of(self.step + k);
+                [self.forcing.a_x(t) as f32, -gravity(&self.case, t) as f32]
             })
             .collect();
         let res = self.backend.compute_steps(&bodies, out);

@@ -211,3 +211,58 @@ fn spacing_study_smoke_test() {
         assert!(out.join(f).exists(), "{f}");
     }
 }
+
+/// A ground-acceleration record equal to the paper's sinusoid (a_g = −A ω² sin ω t, sampled at
+/// the time step) reproduces the sinusoid run; a malformed record is refused naming file and line.
+#[test]
+fn record_excitation_reproduces_the_sinusoid_and_bad_records_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, w) = (0.0093f64, 5.311f64);
+    let mut csv = String::from("time,acc\n");
+    for k in 0..=400 {
+        let t = k as f64 * 1e-3;
+        csv += &format!("{t},{}\n", -a * w * w * (w * t).sin());
+    }
+    std::fs::write(dir.path().join("sine.csv"), &csv).unwrap();
+    let case = common::PAPER
+        .replace("kind = \"sinusoid\"", "kind = \"record\"\nfile = \"sine.csv\"\nformat = \"csv\"\nunits = \"m/s2\"")
+        .replace("amplitude = 0.0093 ", "")
+        .replace("omega = 5.311 ", "");
+    let case =
+        case.lines().filter(|l| !l.starts_with("amplitude") && !l.starts_with("omega")).collect::<Vec<_>>().join("\n");
+    std::fs::write(dir.path().join("record.toml"), &case).unwrap();
+    let run = |file: &Path, out: &Path| {
+        sloshsph()
+            .arg("run")
+            .arg(file)
+            .args(["--backend", "cpu", "--quiet", "--out"])
+            .arg(out)
+            .args(["--set", "time.settling=0.1", "--set", "time.end=0.4", "--set", "output.snapshot_interval=0"])
+            .output()
+            .unwrap()
+    };
+    let o = run(&dir.path().join("record.toml"), &dir.path().join("rec"));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = run(Path::new("cases/ono2007-sloshing.toml"), &dir.path().join("sin"));
+    assert!(o.status.success());
+    let read = |d: &str| {
+        let text = std::fs::read_to_string(dir.path().join(d).join("timeseries.csv")).unwrap();
+        text.lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|x| x.parse::<f64>().unwrap()).collect::<Vec<f64>>())
+            .collect::<Vec<_>>()
+    };
+    let (r, s) = (read("rec"), read("sin"));
+    assert_eq!(r.len(), s.len());
+    for (a, b) in r.iter().zip(&s) {
+        assert!((a[2] - b[2]).abs() < 1e-9 * (1.0 + b[2].abs()), "a_x at t = {}: {} against {}", b[1], a[2], b[2]);
+        assert!((a[3] - b[3]).abs() < 1e-4, "eta_left at t = {}: {} against {}", b[1], a[3], b[3]);
+    }
+    // A malformed record: a non-number on line 4 of the CSV.
+    std::fs::write(dir.path().join("sine.csv"), "time,acc\n0,0\n0.001,0.1\n0.002,oops\n").unwrap();
+    let o = run(&dir.path().join("record.toml"), &dir.path().join("bad"));
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("sine.csv:4:") && err.contains("oops"), "{err}");
+    assert!(!dir.path().join("bad").exists());
+}

@@ -58,8 +58,7 @@ fn listed_formulation_equals_the_twins() {
     let (mut a, mut b) = (mk(CpuMode::Twin), mk(CpuMode::Listed));
     for k in 0..150 {
         let t = k as f64 * case.dt();
-        let [fx, fy] = sloshsph::excitation::body_force(&case, t);
-        let body = [fx as f32, fy as f32];
+        let body = [sim.forcing.a_x(t) as f32, -sloshsph::excitation::gravity(&case, t) as f32];
         a.compute(body).unwrap();
         b.compute(body).unwrap();
         assert_eq!(bits1(&a.state.rho_sum), bits1(&b.state.rho_sum), "density, step {k}");
