@@ -145,6 +145,12 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // Mesa's software drivers complain on stderr when XDG_RUNTIME_DIR is unset (harmless); give
+    // them the temporary directory. Done first, while the process has a single thread.
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        // SAFETY: no other thread exists yet, so nothing reads the environment concurrently.
+        unsafe { std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir()) };
+    }
     let cli = Cli::parse();
     match cli.command {
         Command::Adapters => {
