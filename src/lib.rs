@@ -9,6 +9,7 @@
 pub mod backend;
 pub mod bench;
 pub mod case;
+pub mod check;
 pub mod cpu;
 pub mod excitation;
 pub mod gpu;

@@ -106,6 +106,17 @@ enum Command {
     },
     /// List the adapters wgpu sees, with backend and device type.
     Adapters,
+    /// Validate a case without running it and print what a run would do.
+    Check {
+        case: PathBuf,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Also open a GPU adapter (optionally by name) and check its limits.
+        #[arg(long)]
+        gpu: bool,
+        #[arg(long, value_name = "NAME")]
+        adapter: Option<String>,
+    },
     /// Studies: `study spacing CASE --factors 1,2,4`.
     Study {
         #[command(subcommand)]
@@ -153,6 +164,26 @@ fn main() -> ExitCode {
     }
     let cli = Cli::parse();
     match cli.command {
+        Command::Check { case, set, gpu, adapter } => {
+            let loaded = match Case::load(&case, &set) {
+                Ok(l) => l,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            let gpu_adapter = (gpu || adapter.is_some()).then_some(adapter.as_deref());
+            match sloshsph::check::check(&loaded.case, gpu_adapter) {
+                Ok(text) => {
+                    print!("{text}");
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(2)
+                }
+            }
+        }
         Command::Adapters => {
             let list = sloshsph::gpu::context::describe_adapters();
             if list.is_empty() {

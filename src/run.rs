@@ -159,6 +159,7 @@ pub fn run_case(loaded: &LoadedCase, opts: &RunOptions) -> Result<Summary, RunEr
     let mass = sim.fluid_mass();
     let started = Instant::now();
     let mut last_report = Instant::now();
+    let progress = Progress::new(opts.quiet, steps, case.time.end);
     let mut failure: Option<String> = None;
 
     let emit =
@@ -237,21 +238,9 @@ pub fn run_case(loaded: &LoadedCase, opts: &RunOptions) -> Result<Summary, RunEr
             write_snapshot(&mut sim, &opts.out_dir, last)?;
         }
         n = end;
-        if !opts.quiet && (last_report.elapsed().as_secs_f64() > 2.0 || n == steps) {
-            last_report = Instant::now();
-            let el = started.elapsed().as_secs_f64();
-            let rate = n as f64 / el;
-            eprintln!(
-                "  t = {:7.3} s  step {:>8}/{}  {:5.1}%  {:8.0} steps/s  ETA {:6.1} s",
-                sim.time_of(n),
-                n,
-                steps,
-                100.0 * n as f64 / steps as f64,
-                rate,
-                (steps - n) as f64 / rate
-            );
-        }
+        progress.update(n, sim.time_of(n), &started, &mut last_report);
     }
+    progress.finish();
     // The last output steps get the part of their window that exists.
     while let Some(pd) = pending.pop_front() {
         emit(&pd, &window, &mut ts, &mut wp, &sim)?;
@@ -310,4 +299,58 @@ fn write_snapshot(sim: &mut Simulation, dir: &Path, step: u64) -> Result<(), Str
         })
         .collect();
     output::write_snapshot(dir, step, &parts).map(|_| ())
+}
+
+/// Progress: a bar with simulated time, steps per second and ETA on a terminal; a plain line
+/// every few seconds otherwise (CI logs); nothing with --quiet.
+enum Progress {
+    Quiet,
+    Bar(indicatif::ProgressBar),
+    Lines { steps: u64 },
+}
+
+impl Progress {
+    fn new(quiet: bool, steps: u64, t_end: f64) -> Self {
+        use std::io::IsTerminal;
+        if quiet {
+            Progress::Quiet
+        } else if std::io::stderr().is_terminal() {
+            let bar = indicatif::ProgressBar::new(steps);
+            let style = indicatif::ProgressStyle::with_template("{bar:40.cyan/blue} {percent:>3}%  {msg}  ETA {eta}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+            bar.set_style(style);
+            bar.set_message(format!("t = 0.000/{t_end} s"));
+            Progress::Bar(bar)
+        } else {
+            Progress::Lines { steps }
+        }
+    }
+
+    fn update(&self, n: u64, t: f64, started: &Instant, last: &mut Instant) {
+        match self {
+            Progress::Quiet => {}
+            Progress::Bar(bar) => {
+                bar.set_position(n);
+                let rate = n as f64 / started.elapsed().as_secs_f64().max(1e-9);
+                bar.set_message(format!("t = {t:.3} s  {rate:.0} steps/s"));
+            }
+            Progress::Lines { steps } => {
+                if last.elapsed().as_secs_f64() > 2.0 || n == *steps {
+                    *last = Instant::now();
+                    let rate = n as f64 / started.elapsed().as_secs_f64();
+                    eprintln!(
+                        "  t = {t:7.3} s  step {n:>8}/{steps}  {:5.1}%  {rate:8.0} steps/s  ETA {:6.1} s",
+                        100.0 * n as f64 / *steps as f64,
+                        (*steps - n) as f64 / rate
+                    );
+                }
+            }
+        }
+    }
+
+    fn finish(&self) {
+        if let Progress::Bar(bar) = self {
+            bar.finish_and_clear();
+        }
+    }
 }

@@ -1,0 +1,124 @@
+//! `sloshsph check CASE`: validates a case without running it and says what a run would do.
+
+use crate::case::{Case, ExcitationKind};
+use crate::excitation::Forcing;
+use crate::gpu;
+use crate::setup::Setup;
+use crate::simulation::GPU_BATCH;
+use std::fmt::Write as _;
+
+/// The time-step limits of a case, s.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepLimits {
+    /// 0.25 h / c₀ (Courant 0.25 on the acoustic speed)
+    pub acoustic: f64,
+    /// 0.125 h² ρ0 / μ
+    pub viscous: f64,
+    /// 0.25 √(h / |f|max), f the largest body force
+    pub force: f64,
+}
+
+pub fn step_limits(case: &Case, max_force: f64) -> StepLimits {
+    let h = case.h();
+    StepLimits {
+        acoustic: 0.25 * h / case.acoustic_speed(),
+        viscous: if case.fluid.viscosity > 0.0 {
+            0.125 * h * h * case.fluid.density / case.fluid.viscosity
+        } else {
+            f64::INFINITY
+        },
+        force: 0.25 * (h / max_force.max(1e-12)).sqrt(),
+    }
+}
+
+/// The report `check` prints; `gpu_adapter`: also open the adapter and check its limits.
+pub fn check(case: &Case, gpu_adapter: Option<Option<&str>>) -> Result<String, String> {
+    let forcing = Forcing::from_case(case).map_err(|e| e.to_string())?;
+    let setup = Setup::from_case(case);
+    let n = setup.pos.len();
+    let dt = case.dt();
+    let steps = case.steps();
+    // The largest body force over the run, sampled at the steps (every step up to 10⁶ samples).
+    let stride = (steps / 1_000_000).max(1);
+    let mut fmax = 0.0f64;
+    let mut k = 0;
+    while k <= steps {
+        let t = k as f64 * dt;
+        fmax = fmax.max((forcing.a_x(t).powi(2) + case.gravity.powi(2)).sqrt());
+        k += stride;
+    }
+    let lim = step_limits(case, fmax);
+    let cells = setup.grid.n_cells() as u64;
+    let watched = setup.probes.all().len() as u64;
+    let columns = (case.tank.width / (case.output.wave_strip as f64 * case.particles.spacing)).ceil() as u64;
+    let gpu_bytes = gpu::memory_bytes(n as u64, cells, watched, columns, GPU_BATCH as u64);
+    let mut s = String::new();
+    let _ = writeln!(s, "case {}: valid", case.name);
+    let _ = writeln!(s, "particles: {} fluid + {} wall = {n}", setup.n_fluid, setup.n_wall);
+    let _ =
+        writeln!(s, "h = {:.5} m (support {:.5} m), spacing {} m", case.h(), 2.0 * case.h(), case.particles.spacing);
+    let _ = writeln!(s, "dt = {dt:.4e} s, {steps} steps to t = {} s", case.time.end);
+    let _ = writeln!(
+        s,
+        "time-step limits: acoustic 0.25 h/c0 = {:.3e} s (c0 = {:.2} m/s), viscous 0.125 h² ρ/μ = {:.3e} s, force 0.25 √(h/|f|) = {:.3e} s (|f|max = {fmax:.3} m/s²)",
+        lim.acoustic,
+        case.acoustic_speed(),
+        lim.viscous,
+        lim.force
+    );
+    let _ = writeln!(
+        s,
+        "dt against them: {:.2}× acoustic (c0·dt/h = {:.3}), {:.2e}× viscous, {:.2}× force",
+        dt / lim.acoustic,
+        case.acoustic_cfl(),
+        dt / lim.viscous,
+        dt / lim.force
+    );
+    if dt > lim.acoustic {
+        let _ = writeln!(
+            s,
+            "note: dt is above the acoustic limit; with negative_pressure = {:?} that can be unstable (docs/scheme.md)",
+            case.scheme.negative_pressure
+        );
+    }
+    let _ = writeln!(
+        s,
+        "excitation: {}",
+        match (&case.excitation.kind, &forcing) {
+            (ExcitationKind::Record, crate::excitation::Forcing::Record { record, scale, start }) => format!(
+                "record {} ({} samples, {:.2} s), scale {scale}, from t = {start} s",
+                case.excitation.file.as_deref().unwrap_or(""),
+                record.t.len(),
+                record.duration()
+            ),
+            (ExcitationKind::Sinusoid, _) => format!(
+                "sinusoid A = {} m, ω = {} rad/s from t = {} s",
+                case.excitation.amplitude.unwrap_or(0.0),
+                case.excitation.omega.unwrap_or(0.0),
+                case.time.settling
+            ),
+            _ => "none".to_string(),
+        }
+    );
+    let cpu_bytes = n as u64 * (2 * 8 * 3 + 4 * 6 + 16 + 8 + 4 + 8 + 21 * 12) + cells * 16;
+    let _ = writeln!(
+        s,
+        "memory: GPU ≈ {:.1} MiB ({:.0} B per particle), CPU ≈ {:.1} MiB",
+        gpu_bytes as f64 / 1048576.0,
+        gpu_bytes as f64 / n as f64,
+        cpu_bytes as f64 / 1048576.0
+    );
+    let _ = writeln!(s, "grid: {} × {} cells of {:.5} m", setup.grid.nx, setup.grid.ny, setup.grid.cell);
+    if let Some(adapter) = gpu_adapter {
+        let max_binding = 16 * (n as u64).max(GPU_BATCH as u64 * (watched + columns));
+        match gpu::context::open(adapter, false, max_binding, false) {
+            Ok(ctx) => {
+                let _ = writeln!(s, "GPU: {} ({:?}): the limits the passes need hold", ctx.info.name, ctx.info.backend);
+            }
+            Err(e) => {
+                let _ = writeln!(s, "GPU: {e}");
+            }
+        }
+    }
+    Ok(s)
+}
