@@ -238,6 +238,7 @@ fn write_plot(path: &Path, rows: &[BenchRow]) -> Result<(), String> {
     let ys: Vec<f64> = rows.iter().map(|r| r.wall_seconds / r.steps as f64).collect();
     let (x0, x1) = (xs.iter().cloned().fold(f64::MAX, f64::min) / 1.5, xs.iter().cloned().fold(0.0, f64::max) * 1.5);
     let (y0, y1) = (ys.iter().cloned().fold(f64::MAX, f64::min) / 2.0, ys.iter().cloned().fold(0.0, f64::max) * 2.0);
+    crate::plot::ensure_font();
     let root = SVGBackend::new(path, (800, 560)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let mut chart = ChartBuilder::on(&root)

@@ -8,7 +8,8 @@ use std::sync::Once;
 
 static FONT: Once = Once::new();
 
-fn ensure_font() {
+/// Registers the vendored font for every backend (SVG text is measured with it too).
+pub fn ensure_font() {
     FONT.call_once(|| {
         let bytes: &'static [u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
         // Registering can only fail for a malformed font, which the vendored one is not.
