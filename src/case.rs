@@ -273,6 +273,13 @@ pub struct Output {
     /// Width of the strip next to each side wall used for the wave height, in spacings.
     #[serde(default = "d_strip")]
     pub wave_strip: u32,
+    /// Also write the snapshots as VTK (.vtu files and .pvd collections) for ParaView.
+    #[serde(default = "d_vtk")]
+    pub vtk: bool,
+}
+
+fn d_vtk() -> bool {
+    true
 }
 
 fn d_directory() -> String {
@@ -303,6 +310,7 @@ impl Default for Output {
             pressure_smoothing: d_epsilon(),
             time_window: d_window(),
             wave_strip: d_strip(),
+            vtk: d_vtk(),
         }
     }
 }

@@ -25,3 +25,4 @@ pub mod setup;
 pub mod simulation;
 pub mod study;
 pub mod theory;
+pub mod vtk;

@@ -8,7 +8,7 @@ use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 /// Files a run writes (and `--force` may replace).
-pub const RUN_FILES: [&str; 3] = ["timeseries.csv", "wall_pressure.csv", "summary.json"];
+pub const RUN_FILES: [&str; 5] = ["timeseries.csv", "wall_pressure.csv", "summary.json", "fluid.pvd", "walls.pvd"];
 pub const SNAPSHOT_DIR: &str = "particles";
 
 /// Makes the output directory; refuses one that already holds files unless `force`, in which
@@ -36,7 +36,7 @@ pub fn prepare_dir(dir: &Path, force: bool) -> Result<(), String> {
             if snaps.is_dir() {
                 for e in fs::read_dir(&snaps).map_err(|e| format!("cannot read {}: {e}", snaps.display()))? {
                     let p = e.map_err(|e| e.to_string())?.path();
-                    if p.extension().is_some_and(|x| x == "csv") {
+                    if p.extension().is_some_and(|x| x == "csv" || x == "vtu") {
                         fs::remove_file(&p).map_err(|e| format!("cannot remove {}: {e}", p.display()))?;
                     }
                 }

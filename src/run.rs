@@ -200,6 +200,8 @@ pub fn run_case(loaded: &LoadedCase, opts: &RunOptions) -> Result<Summary, RunEr
         };
 
     let mut batch = Vec::with_capacity(GPU_BATCH);
+    // (time, fluid file, wall file) of the VTK snapshots written so far.
+    let mut vtk_index: Vec<(f64, String, String)> = Vec::new();
     let mut n = 0u64;
     while n < steps {
         // A batch ends at the next snapshot step, so that its state can be read.
@@ -235,7 +237,7 @@ pub fn run_case(loaded: &LoadedCase, opts: &RunOptions) -> Result<Summary, RunEr
         }
         let last = end - 1;
         if snap_every.is_some_and(|k| last.is_multiple_of(k)) {
-            write_snapshot(&mut sim, &opts.out_dir, last)?;
+            write_snapshot(&mut sim, &opts.out_dir, last, &mut vtk_index)?;
         }
         n = end;
         progress.update(n, sim.time_of(n), &started, &mut last_report);
@@ -284,7 +286,12 @@ pub fn run_case(loaded: &LoadedCase, opts: &RunOptions) -> Result<Summary, RunEr
     Ok(summary)
 }
 
-fn write_snapshot(sim: &mut Simulation, dir: &Path, step: u64) -> Result<(), String> {
+fn write_snapshot(
+    sim: &mut Simulation,
+    dir: &Path,
+    step: u64,
+    vtk_index: &mut Vec<(f64, String, String)>,
+) -> Result<(), String> {
     let s = sim.snapshot();
     let parts: Vec<SnapshotParticle> = (0..s.pos.len())
         .map(|i| SnapshotParticle {
@@ -298,7 +305,30 @@ fn write_snapshot(sim: &mut Simulation, dir: &Path, step: u64) -> Result<(), Str
             kind: s.kind[i],
         })
         .collect();
-    output::write_snapshot(dir, step, &parts).map(|_| ())
+    output::write_snapshot(dir, step, &parts)?;
+    if sim.case.output.vtk {
+        for (kind, name) in [(crate::params::KIND_FLUID, "fluid"), (crate::params::KIND_WALL, "walls")] {
+            let idx: Vec<usize> = (0..s.pos.len()).filter(|&i| s.kind[i] == kind).collect();
+            let pos: Vec<[f32; 2]> = idx.iter().map(|&i| s.pos[i]).collect();
+            let vel: Vec<[f32; 2]> = idx.iter().map(|&i| s.vel[i]).collect();
+            let rho: Vec<f32> = idx.iter().map(|&i| s.rho[i]).collect();
+            let p: Vec<f32> = idx.iter().map(|&i| s.p[i]).collect();
+            let id: Vec<u32> = idx.iter().map(|&i| i as u32).collect();
+            let text = crate::vtk::vtu(&crate::vtk::VtuPoints { pos: &pos, vel: &vel, rho: &rho, p: &p, id: &id });
+            crate::vtk::write_atomic(&dir.join(output::SNAPSHOT_DIR).join(format!("{name}_{step:06}.vtu")), &text)?;
+        }
+        let t = sim.time_of(step);
+        vtk_index.push((
+            t,
+            format!("{}/fluid_{step:06}.vtu", output::SNAPSHOT_DIR),
+            format!("{}/walls_{step:06}.vtu", output::SNAPSHOT_DIR),
+        ));
+        let fluid: Vec<(f64, String)> = vtk_index.iter().map(|(t, f, _)| (*t, f.clone())).collect();
+        let walls: Vec<(f64, String)> = vtk_index.iter().map(|(t, _, w)| (*t, w.clone())).collect();
+        crate::vtk::write_atomic(&dir.join("fluid.pvd"), &crate::vtk::pvd(&fluid))?;
+        crate::vtk::write_atomic(&dir.join("walls.pvd"), &crate::vtk::pvd(&walls))?;
+    }
+    Ok(())
 }
 
 /// Progress: a bar with simulated time, steps per second and ETA on a terminal; a plain line
