@@ -4,7 +4,10 @@
 use std::process::Command;
 use vtkio::model::{Attribute, DataSet, Piece};
 
-fn read_vtu(path: &std::path::Path) -> (usize, Vec<f32>, Vec<(String, Vec<f64>)>) {
+/// Cells, point coordinates and the named point-data arrays of a .vtu file.
+type Vtu = (usize, Vec<f32>, Vec<(String, Vec<f64>)>);
+
+fn read_vtu(path: &std::path::Path) -> Vtu {
     let vtk = vtkio::Vtk::import(path).unwrap_or_else(|e| panic!("{}: {e:?}", path.display()));
     let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else { panic!("not an unstructured grid") };
     let Piece::Inline(piece) = &pieces[0] else { panic!("piece not inline") };
