@@ -49,10 +49,48 @@ pub struct Tank {
     pub top: Top,
     #[serde(default = "default_wall_layers")]
     pub wall_layers: u32,
+    /// Internal plates of wall particles, attached to a wall, the floor or the roof.
+    #[serde(default)]
+    pub baffles: Vec<Baffle>,
 }
 
 fn default_wall_layers() -> u32 {
     3
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Attach {
+    Floor,
+    Roof,
+    Left,
+    Right,
+}
+
+/// A plate: vertical when attached to the floor or roof, horizontal when attached to a side wall.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Baffle {
+    pub attach: Attach,
+    /// Centre line of the plate: x for floor and roof plates, y for side-wall plates, m.
+    pub position: f64,
+    /// How far the plate reaches from the surface it is attached to, m.
+    pub length: f64,
+    /// Plate thickness, m (a whole number of spacings).
+    pub thickness: f64,
+}
+
+impl Baffle {
+    /// The plate as a rectangle [x0, x1] × [y0, y1] in the tank frame.
+    pub fn rect(&self, tank: &Tank) -> [f64; 4] {
+        let (a, b) = (self.position - 0.5 * self.thickness, self.position + 0.5 * self.thickness);
+        match self.attach {
+            Attach::Floor => [a, b, 0.0, self.length],
+            Attach::Roof => [a, b, tank.height - self.length, tank.height],
+            Attach::Left => [0.0, self.length, a, b],
+            Attach::Right => [tank.width - self.length, tank.width, a, b],
+        }
+    }
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
@@ -64,6 +102,17 @@ pub struct Fluid {
     pub density: f64,
     /// Dynamic viscosity μ, Pa·s.
     pub viscosity: f64,
+    /// Rectangles of fluid, each `{ x = [x0, x1], y = [y0, y1] }` in m; when absent, one block
+    /// fills the tank to `depth`.
+    #[serde(default)]
+    pub blocks: Vec<FluidBlock>,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct FluidBlock {
+    pub x: [f64; 2],
+    pub y: [f64; 2],
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
@@ -444,6 +493,69 @@ impl Case {
                     f,
                     format!(
                         "{v} m is not a whole number of particle spacings ({dx} m gives {n:.4}): choose a spacing that divides it"
+                    ),
+                );
+            }
+        }
+        let on_lattice = |v: f64| {
+            let n = v / dx;
+            (n - n.round()).abs() <= 1e-6 * n.abs().max(1.0)
+        };
+        for (k, b) in self.fluid.blocks.iter().enumerate() {
+            let f = format!("fluid.blocks[{k}]");
+            let ok = b.x[0] < b.x[1]
+                && b.y[0] < b.y[1]
+                && b.x[0] >= 0.0
+                && b.y[0] >= 0.0
+                && b.x[1] <= self.tank.width + 1e-12
+                && b.y[1] <= self.tank.height + 1e-12;
+            if !(b.x.iter().chain(&b.y).all(|v| v.is_finite()) && ok) {
+                return err(
+                    &f,
+                    format!(
+                        "x = {:?}, y = {:?} must be increasing pairs inside the tank (0…{}, 0…{})",
+                        b.x, b.y, self.tank.width, self.tank.height
+                    ),
+                );
+            }
+            if !b.x.iter().chain(&b.y).all(|&v| on_lattice(v)) {
+                return err(
+                    &f,
+                    format!(
+                        "x = {:?}, y = {:?}: the edges must lie on the particle lattice (multiples of {dx} m)",
+                        b.x, b.y
+                    ),
+                );
+            }
+        }
+        for (k, b) in self.tank.baffles.iter().enumerate() {
+            let f = format!("tank.baffles[{k}]");
+            let span = match b.attach {
+                Attach::Floor | Attach::Roof => (self.tank.width, self.tank.height),
+                Attach::Left | Attach::Right => (self.tank.height, self.tank.width),
+            };
+            if !(b.thickness.is_finite() && b.thickness >= dx * (1.0 - 1e-9) && on_lattice(b.thickness)) {
+                return err(
+                    &f,
+                    format!("thickness {} m must be a whole number (≥ 1) of spacings ({dx} m)", b.thickness),
+                );
+            }
+            if !(b.length.is_finite() && b.length > 0.0 && b.length < span.1 && on_lattice(b.length)) {
+                return err(
+                    &f,
+                    format!(
+                        "length {} m must be a whole number of spacings, shorter than the tank across it ({} m)",
+                        b.length, span.1
+                    ),
+                );
+            }
+            let (a0, a1) = (b.position - 0.5 * b.thickness, b.position + 0.5 * b.thickness);
+            if !(b.position.is_finite() && a0 >= -1e-12 && a1 <= span.0 + 1e-12 && on_lattice(a0)) {
+                return err(
+                    &f,
+                    format!(
+                        "position {} m: the plate ({a0} … {a1} m) must lie inside the tank with its faces on the lattice (multiples of {dx} m)",
+                        b.position
                     ),
                 );
             }

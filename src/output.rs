@@ -58,6 +58,8 @@ pub struct TimeseriesRow {
     pub eta_right: f64,
     /// free-surface slope dη/dx
     pub theta: f64,
+    /// right edge of the rightmost surface column holding fluid, m
+    pub front: f64,
     pub force_left: f64,
     pub force_right: f64,
     pub force_roof: f64,

@@ -13,6 +13,7 @@
 //!   `output.wave_strip` spacings) minus the still depth.
 //! - Free-surface slope θ: least-squares slope dη/dx of the column surface heights against the
 //!   column centres, over the columns that hold fluid.
+//! - Front: the right edge of the rightmost column that holds fluid (resolution: one column).
 
 use crate::cpu::StepProbes;
 use std::collections::VecDeque;
@@ -23,6 +24,8 @@ pub struct Surface {
     pub eta_left: f64,
     pub eta_right: f64,
     pub slope: f64,
+    /// Right edge of the rightmost column that holds fluid (a dam-break front), m.
+    pub front: f64,
 }
 
 /// Column geometry for the surface measures.
@@ -63,7 +66,11 @@ impl Columns {
         }
         let den = n * sxx - sx * sx;
         let slope = if n >= 2.0 && den > 0.0 { (n * sxy - sx * sy) / den } else { 0.0 };
-        Surface { eta_left: eta(0), eta_right: eta(self.n - 1), slope }
+        let front = (0..self.n)
+            .rev()
+            .find(|&c| height(c).is_some())
+            .map_or(0.0, |c| ((c + 1) as f64 * self.width).min(self.tank_width));
+        Surface { eta_left: eta(0), eta_right: eta(self.n - 1), slope, front }
     }
 }
 

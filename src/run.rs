@@ -175,6 +175,7 @@ pub fn run_case(loaded: &LoadedCase, opts: &RunOptions) -> Result<Summary, RunEr
                 eta_left: pd.surface.eta_left,
                 eta_right: pd.surface.eta_right,
                 theta: slope,
+                front: pd.surface.front,
                 force_left: load(0..n_left),
                 force_right: load(n_left..n_left + n_right),
                 force_roof: load(n_left + n_right..pw.len()),

@@ -48,15 +48,39 @@ impl Setup {
         let layers = case.tank.wall_layers as i64;
         let at = |i: i64| ((i as f64 + 0.5) * dx) as f32;
 
+        let centre = |i: i64| (i as f64 + 0.5) * dx;
+        let inside = |r: &[f64; 4], x: f64, y: f64| x > r[0] && x < r[1] && y > r[2] && y < r[3];
+        let baffles: Vec<[f64; 4]> = case.tank.baffles.iter().map(|b| b.rect(&case.tank)).collect();
+        let blocks: Vec<[f64; 4]> = if case.fluid.blocks.is_empty() {
+            vec![[0.0, case.tank.width, 0.0, nf as f64 * dx]]
+        } else {
+            case.fluid.blocks.iter().map(|b| [b.x[0], b.x[1], b.y[0], b.y[1]]).collect()
+        };
+        // Every lattice site inside the tank is fluid (in a block), a baffle particle, or empty.
         let mut pos = Vec::new();
         let mut kind = Vec::new();
-        for j in 0..nf {
+        for j in 0..ny {
             for i in 0..nx {
-                pos.push([at(i), at(j)]);
-                kind.push(KIND_FLUID);
+                let (x, y) = (centre(i), centre(j));
+                if baffles.iter().any(|r| inside(r, x, y)) {
+                    continue;
+                }
+                if blocks.iter().any(|r| inside(r, x, y)) {
+                    pos.push([at(i), at(j)]);
+                    kind.push(KIND_FLUID);
+                }
             }
         }
         let n_fluid = pos.len();
+        for j in 0..ny {
+            for i in 0..nx {
+                let (x, y) = (centre(i), centre(j));
+                if baffles.iter().any(|r| inside(r, x, y)) {
+                    pos.push([at(i), at(j)]);
+                    kind.push(KIND_WALL);
+                }
+            }
+        }
         let mut probes = WallProbes::default();
         let wall = |p: [f32; 2], kind: &mut Vec<u32>, pos: &mut Vec<[f32; 2]>| -> u32 {
             pos.push(p);
@@ -130,12 +154,35 @@ mod tests {
         assert_eq!(s.probes.roof.len(), 50);
     }
 
-    /// No two particles closer than dx (no doubles at corners), and every wall particle has a
-    /// wall neighbour at exactly dx (no gaps).
+    /// No two particles closer than dx (no doubles at corners and joints) and every particle's
+    /// nearest neighbour at exactly dx (no gaps), for the paper's tank, the baffled tank and the
+    /// dam break.
     #[test]
     fn spacing_has_no_gaps_or_doubles() {
-        let s = Setup::from_case(&paper());
-        let dx = 0.02f32;
+        for (text, dx) in [
+            (include_str!("../cases/ono2007-sloshing.toml"), 0.02f32),
+            (include_str!("../cases/baffled-tank.toml"), 0.02),
+            (include_str!("../cases/dam-break.toml"), 0.01),
+        ] {
+            let case = Case::from_text("case", text, &[]).unwrap().case;
+            check_spacing(&Setup::from_case(&case), dx);
+        }
+    }
+
+    #[test]
+    fn baffle_and_blocks_counts() {
+        let b = Case::from_text("b", include_str!("../cases/baffled-tank.toml"), &[]).unwrap().case;
+        let s = Setup::from_case(&b);
+        // The plate (2 × 13 sites) replaces fluid below the surface.
+        assert_eq!(s.n_fluid, 1250 - 2 * 13);
+        assert_eq!(s.n_wall, 636 + 2 * 13);
+        let d = Case::from_text("d", include_str!("../cases/dam-break.toml"), &[]).unwrap().case;
+        let s = Setup::from_case(&d);
+        assert_eq!(s.n_fluid, 30 * 60);
+        assert!(s.pos[..s.n_fluid].iter().all(|p| p[0] < 0.3 && p[1] < 0.6));
+    }
+
+    fn check_spacing(s: &Setup, dx: f32) {
         let n = s.pos.len();
         for i in 0..n {
             let mut nearest = f32::MAX;

@@ -46,8 +46,12 @@ fn short_run_writes_every_output() {
     assert_eq!(wp, ["step", "t", "wall", "y", "p", "p_housner"]);
     let wp_rows = std::fs::read_to_string(out.join("wall_pressure.csv")).unwrap().lines().count() - 1;
     assert_eq!(wp_rows, 30 * 100, "50 inner-layer particles per side wall");
-    let snaps: Vec<_> = std::fs::read_dir(out.join("particles")).unwrap().map(|e| e.unwrap().file_name()).collect();
-    assert_eq!(snaps.len(), 3, "{snaps:?}");
+    let snaps: Vec<String> = std::fs::read_dir(out.join("particles"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    assert_eq!(snaps.iter().filter(|s| s.ends_with(".csv")).count(), 3, "{snaps:?}");
+    assert_eq!(snaps.iter().filter(|s| s.ends_with(".vtu")).count(), 6, "{snaps:?}");
     assert!(out.join("particles/000100.csv").exists());
     let snap = std::fs::read_to_string(out.join("particles/000000.csv")).unwrap();
     assert_eq!(snap.lines().next().unwrap(), "id,x,y,vx,vy,rho,p,kind");
@@ -113,6 +117,20 @@ fn bad_cases_are_refused_with_the_field_named() {
             "output.timeseries_interval",
         ),
         ("syntax error", p.replace("height = 1.0 ", "height = = 1.0 "), "tank.height"),
+        (
+            "baffle off the lattice",
+            p.replace(
+                "wall_layers = 3 ",
+                "baffles = [{ attach = \"floor\", position = 0.5, length = 0.2, thickness = 0.03 }]\nwall_layers = 3 ",
+            ),
+            "tank.baffles[0]",
+        ),
+        (
+            "fluid block outside the tank",
+            p.replace("viscosity = 1.0e-3 ", "viscosity = 1.0e-3\nblocks = [{ x = [0.0, 1.2], y = [0.0, 0.5] }] "),
+            "fluid.blocks[0]",
+        ),
+        ("record without a file", p.replace("kind = \"sinusoid\"", "kind = \"record\""), "excitation.file"),
     ];
     let dir = tempfile::tempdir().unwrap();
     for (what, text, field) in &cases {

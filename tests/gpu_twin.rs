@@ -249,3 +249,28 @@ fn llvmpipe_gl_runs_and_matches_the_cpu() {
     assert_eq!(bits(&sg.pos), bits(&sc.pos));
     assert_eq!(bits(&sg.p), bits(&sc.p));
 }
+
+/// The baffled tank and the dam break (baffles, fluid blocks, a non-paper tank) on the GPU give
+/// the CPU's bits too.
+#[test]
+fn baffled_tank_and_dam_break_gpu_equals_cpu() {
+    let _ = device();
+    for (file, text) in [
+        ("baffled-tank", include_str!("../cases/baffled-tank.toml")),
+        ("dam-break", include_str!("../cases/dam-break.toml")),
+    ] {
+        let case = Case::from_text(file, text, &["time.settling=0.02".into()]).unwrap().case;
+        let gpu = BackendChoice::Gpu { adapter: Some("vulkan".into()), profile: false, workgroup: DEFAULT_WORKGROUP };
+        let run = |choice: &BackendChoice| {
+            let mut sim = Simulation::new(&case, choice).unwrap();
+            let mut p = vec![];
+            sim.compute_batch(100, &mut p).unwrap();
+            (p, sim.snapshot())
+        };
+        let (pg, sg) = run(&gpu);
+        let (pc, sc) = run(&BackendChoice::Cpu);
+        assert_same_probes(&pg, &pc, file);
+        assert_eq!(bits(&sg.pos), bits(&sc.pos), "{file}: positions");
+        assert_eq!(bits(&sg.p), bits(&sc.p), "{file}: pressures");
+    }
+}
