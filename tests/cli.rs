@@ -284,3 +284,45 @@ fn record_excitation_reproduces_the_sinusoid_and_bad_records_are_refused() {
     assert!(err.contains("sine.csv:4:") && err.contains("oops"), "{err}");
     assert!(!dir.path().join("bad").exists());
 }
+
+/// Record files in each format (tests/data), read as a case would, and a malformed one of each.
+#[test]
+fn record_files_in_each_format() {
+    use sloshsph::records::{G0, Record, RecordFormat, Units};
+    let d = Path::new("tests/data");
+    let at2 = Record::read(&d.join("small.AT2"), RecordFormat::At2, None, Units::MetresPerSecond2).unwrap();
+    assert_eq!(at2.t.len(), 6);
+    assert!((at2.t[5] - 0.1).abs() < 1e-12 && (at2.a[1] - 0.02 * G0).abs() < 1e-12);
+    let knet = Record::read(&d.join("small.NS"), RecordFormat::Knet, None, Units::MetresPerSecond2).unwrap();
+    assert_eq!(knet.a.len(), 8);
+    let f = 7845.0 / 8223790.0 * 0.01;
+    assert!((knet.a[3] - (1300.0 - 1100.0) * f).abs() < 1e-15, "mean 1100 counts removed");
+    let csv = Record::read(&d.join("small.csv"), RecordFormat::Csv, Some("acc_g"), Units::G).unwrap();
+    assert!((csv.at(0.015) - 0.0).abs() < 1e-15 && (csv.a[1] - 0.05 * G0).abs() < 1e-12);
+    for (file, format, line, what) in [
+        ("short.AT2", RecordFormat::At2, None, "6 values where NPTS = 7"),
+        ("badscale.NS", RecordFormat::Knet, Some(14), "is not A(gal)/B"),
+        ("nonmonotonic.csv", RecordFormat::Csv, Some(4), "does not increase"),
+    ] {
+        let e = Record::read(&d.join(file), format, None, Units::MetresPerSecond2).unwrap_err();
+        assert!(e.file.ends_with(file), "{e}");
+        if line.is_some() {
+            assert_eq!(e.line, line, "{e}");
+        }
+        assert!(e.message.contains(what), "{e}");
+    }
+    // `check` reports a record case with its record.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(d.join("small.AT2"), dir.path().join("small.AT2")).unwrap();
+    let case = common::PAPER
+        .replace("kind = \"sinusoid\"", "kind = \"record\"\nfile = \"small.AT2\"\nformat = \"at2\"\nscale = 2.0")
+        .lines()
+        .filter(|l| !l.starts_with("amplitude") && !l.starts_with("omega"))
+        .collect::<Vec<_>>()
+        .join("\n");
+    std::fs::write(dir.path().join("at2.toml"), case).unwrap();
+    let o = sloshsph().arg("check").arg(dir.path().join("at2.toml")).output().unwrap();
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.contains("record") && out.contains("6 samples") && out.contains("scale 2"), "{out}");
+}
