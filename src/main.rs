@@ -155,6 +155,14 @@ enum Command {
     },
 }
 
+/// Loads and validates a case; on error prints it (file, line, field) and gives exit status 2.
+fn load_case(path: &std::path::Path, set: &[String]) -> Result<sloshsph::case::LoadedCase, ExitCode> {
+    Case::load(path, set).map_err(|e| {
+        eprintln!("error: {e}");
+        ExitCode::from(2)
+    })
+}
+
 fn main() -> ExitCode {
     // Mesa's software drivers complain on stderr when XDG_RUNTIME_DIR is unset (harmless); give
     // them the temporary directory. Done first, while the process has a single thread.
@@ -165,12 +173,9 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Check { case, set, gpu, adapter } => {
-            let loaded = match Case::load(&case, &set) {
+            let loaded = match load_case(&case, &set) {
                 Ok(l) => l,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(2);
-                }
+                Err(code) => return code,
             };
             let gpu_adapter = (gpu || adapter.is_some()).then_some(adapter.as_deref());
             match sloshsph::check::check(&loaded.case, gpu_adapter) {
@@ -196,12 +201,9 @@ fn main() -> ExitCode {
         }
         Command::Bench { case, backend, factors, steps, warmup, out, adapter, workgroup, threads, cpu_limit } => {
             use sloshsph::bench::{BenchBackend, BenchOptions, bench, table};
-            let loaded = match Case::load(&case, &[]) {
+            let loaded = match load_case(&case, &[]) {
                 Ok(l) => l,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(2);
-                }
+                Err(code) => return code,
             };
             if factors.is_empty() || factors.contains(&0) || steps == 0 {
                 eprintln!("error: --factors must be positive integers and --steps at least 1");
@@ -229,12 +231,9 @@ fn main() -> ExitCode {
             }
         }
         Command::Study { study: Study::Spacing { case, factors, out, backend, set, force, quiet } } => {
-            let loaded = match Case::load(&case, &set) {
+            let loaded = match load_case(&case, &set) {
                 Ok(l) => l,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(2);
-                }
+                Err(code) => return code,
             };
             if factors.is_empty() || factors.contains(&0) {
                 eprintln!("error: --factors must be positive integers, e.g. 1,2,4");
@@ -270,12 +269,9 @@ fn main() -> ExitCode {
             }
         },
         Command::Run { case, out, backend, adapter, profile, workgroup, set, threads, force, quiet, report } => {
-            let loaded = match Case::load(&case, &set) {
+            let loaded = match load_case(&case, &set) {
                 Ok(l) => l,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(2);
-                }
+                Err(code) => return code,
             };
             let threads = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
             if threads == 0 {
