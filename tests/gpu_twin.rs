@@ -123,9 +123,10 @@ fn assert_same_probes(g: &[StepProbes], c: &[StepProbes], when: &str) {
 /// Every pass on random input, one step and then four more (leap-frog included).
 #[test]
 fn each_pass_matches_its_cpu_twin_on_random_input() {
-    for (n, seed) in [(3000usize, 1u64), (777, 2)] {
+    // Two particle counts, and two workgroup sizes: the results must not depend on either.
+    for (n, seed, wg) in [(3000usize, 1u64, DEFAULT_WORKGROUP), (777, 2, 64)] {
         let (p, pos, vel, kind, watched) = random_particles(n, seed);
-        let mut gpu = GpuSolver::new(device(), p, &pos, &vel, &kind, &watched, 8, DEFAULT_WORKGROUP);
+        let mut gpu = GpuSolver::new(device(), p, &pos, &vel, &kind, &watched, 8, wg);
         // The twins as written (the CPU backend's listed formulation is checked against them in
         // tests/determinism.rs).
         let mut twin = CpuSolver::new(p, pos.clone(), vel.clone(), kind.clone());

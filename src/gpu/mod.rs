@@ -22,8 +22,9 @@ use wgpu::util::DeviceExt;
 pub const MAX_STORAGE_BUFFERS: u32 = 12;
 /// Uniform offsets must be multiples of this (the WebGPU minimum alignment).
 const STEP_STRIDE: u64 = 256;
-/// Default workgroup size of the particle passes.
-pub const DEFAULT_WORKGROUP: u32 = 64;
+/// Default workgroup size of the particle passes: 256 was the fastest of 32, 64, 128 and 256 on
+/// lavapipe (docs/performance.md); not yet measured on a hardware GPU.
+pub const DEFAULT_WORKGROUP: u32 = 256;
 
 /// The passes timed by `--profile`, in step order.
 pub const PASS_NAMES: [&str; 10] = [
