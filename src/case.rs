@@ -824,7 +824,7 @@ impl LoadedCase {
 
 /// Turns a toml error into a CaseError with its line and, where it can be told, the field path.
 fn toml_error(file: &str, text: &str, e: &toml::de::Error) -> CaseError {
-    let line = e.span().map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
+    let line = e.span().map(|s| text.get(..s.start.min(text.len())).unwrap_or(text).matches('\n').count() + 1);
     let msg = e.message().to_string();
     // "missing field `x`" / "unknown field `x`": prefix the table the span lies in.
     let key = msg.split('`').nth(1).unwrap_or("");
