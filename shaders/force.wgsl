@@ -8,6 +8,8 @@
 @group(0) @binding(6) var<storage, read> rho: array<f32>;
 @group(0) @binding(7) var<storage, read> stress: array<vec4<f32>>;
 @group(0) @binding(8) var<storage, read_write> acc: array<vec2<f32>>;
+@group(0) @binding(9) var<storage, read> ids: array<u32>;
+@group(0) @binding(10) var<storage, read_write> error: array<atomic<u32>>;
 
 fn artificial_viscosity(vdotx: f32, r2: f32, rho_i: f32, rho_j: f32) -> f32 {
     if (vdotx < 0.0) {
@@ -58,5 +60,10 @@ fn force(@builtin(global_invocation_id) gid: vec3<u32>) {
             }
         }
     }
-    acc[i] = vec2<f32>(ax + S.body_x, ay + S.body_y);
+    let a = vec2<f32>(ax + S.body_x, ay + S.body_y);
+    // Blow-up detection (twin: cpu::faults::acceleration_fault).
+    if (not_finite(a.x) || not_finite(a.y)) {
+        atomicMax(&error[S.slot * FAULTS + FAULT_NONFINITE], ids[i] + 1u);
+    }
+    acc[i] = a;
 }

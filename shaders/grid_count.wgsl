@@ -1,6 +1,6 @@
 // Twin of src/cpu/grid_count.rs: each particle's cell and the cell histogram.
 // A particle outside the grid is counted in cell 0 (so later passes stay in bounds) and flagged:
-// error[slot] = max(error[slot], id + 1).
+// error[slot * FAULTS + FAULT_OUTSIDE] = max(…, id + 1).
 
 @group(0) @binding(2) var<storage, read> pos: array<vec2<f32>>;
 @group(0) @binding(3) var<storage, read> ids: array<u32>;
@@ -17,7 +17,7 @@ fn grid_count(@builtin(global_invocation_id) gid: vec3<u32>) {
     let c = cell_coords(pos[i]);
     var k = 0u;
     if (c.x < 0) {
-        atomicMax(&error[S.slot], ids[i] + 1u);
+        atomicMax(&error[S.slot * FAULTS + FAULT_OUTSIDE], ids[i] + 1u);
     } else {
         k = u32(c.y) * P.grid_nx + u32(c.x);
     }

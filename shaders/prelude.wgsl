@@ -34,8 +34,8 @@ struct Params {
     inv_column_width: f32,
     epsilon: f32,
     two_thirds: f32,
-    _pad0: u32,
-    _pad1: u32,
+    density_min: f32,
+    density_max: f32,
 }
 
 // One per step of a batch, bound at a dynamic offset (twin of `StepUniform`).
@@ -48,6 +48,17 @@ struct Step {
 
 @group(0) @binding(0) var<uniform> P: Params;
 @group(0) @binding(1) var<uniform> S: Step;
+
+// Faults per step slot, each atomicMax(id + 1) of the particles concerned (0: none).
+const FAULT_OUTSIDE: u32 = 0u;
+const FAULT_DENSITY: u32 = 1u;
+const FAULT_NONFINITE: u32 = 2u;
+const FAULTS: u32 = 3u;
+
+// Infinite or NaN, by the exponent bits (no reliance on NaN comparisons).
+fn not_finite(x: f32) -> bool {
+    return (bitcast<u32>(x) & 0x7f800000u) == 0x7f800000u;
+}
 
 const KIND_FLUID: u32 = 0u;
 const KIND_WALL: u32 = 1u;

@@ -8,6 +8,8 @@
 @group(0) @binding(5) var<storage, read> rho_sum: array<f32>;
 @group(0) @binding(6) var<storage, read_write> rho: array<f32>;
 @group(0) @binding(7) var<storage, read_write> stress: array<vec4<f32>>;
+@group(0) @binding(8) var<storage, read> ids: array<u32>;
+@group(0) @binding(9) var<storage, read_write> error: array<atomic<u32>>;
 
 fn pow_int(r: f32, gamma: u32) -> f32 {
     var q = r;
@@ -72,6 +74,11 @@ fn surface_eos_strain(@builtin(global_invocation_id) gid: vec3<u32>) {
     let vxx = 2.0 * dxx - third;
     let vyy = 2.0 * dyy - third;
     let vxy = dxy + dyx;
+    // Blow-up detection (twin: cpu::faults::density_out_of_band).
+    let ratio = r_i * P.inv_rho0;
+    if (not_finite(ratio) || ratio < P.density_min || ratio > P.density_max) {
+        atomicMax(&error[S.slot * FAULTS + FAULT_DENSITY], ids[i] + 1u);
+    }
     rho[i] = r_i;
     stress[i] = vec4<f32>(P.viscosity * vxx - pr, P.viscosity * vyy - pr, P.viscosity * vxy, pr);
 }

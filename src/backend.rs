@@ -1,7 +1,7 @@
 //! What the run driver asks of a backend: batches of steps, per-step probes, snapshots.
 //! The CPU solver and the GPU solver both implement it.
 
-use crate::cpu::{CpuSolver, OutsideGrid, StepProbes};
+use crate::cpu::{CpuSolver, Fault, StepProbes};
 
 /// Particle state by id at the last computed step: positions, velocities (vₙ), densities,
 /// pressures, kinds.
@@ -14,11 +14,11 @@ pub struct ParticleSnapshot {
     pub kind: Vec<u32>,
 }
 
-/// A step of a batch that could not be computed: its index in the batch and the particle.
+/// A step of a batch that stopped the run: its index in the batch and why.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BatchFailure {
     pub index: usize,
-    pub outside: OutsideGrid,
+    pub fault: Fault,
 }
 
 pub trait Backend {
@@ -63,7 +63,7 @@ impl Backend for CpuBackend {
             if self.computed {
                 self.solver.advance();
             }
-            self.solver.compute(body).map_err(|outside| BatchFailure { index, outside })?;
+            self.solver.compute(body).map_err(|fault| BatchFailure { index, fault })?;
             self.computed = true;
             let mut p = StepProbes { wall_pressure: vec![], column_top: vec![], kinetic_energy: 0.0 };
             self.solver.probe(&self.watched, &mut p);

@@ -166,6 +166,13 @@ pub struct Scheme {
     pub free_surface_beta: f64,
     #[serde(default = "d_negative_pressure")]
     pub negative_pressure: NegativePressure,
+    /// [min, max] of ρ/ρ0 (after the free-surface reset): a particle outside stops the run.
+    #[serde(default = "d_density_band")]
+    pub density_band: [f64; 2],
+}
+
+fn d_density_band() -> [f64; 2] {
+    [0.0, 1.5]
 }
 
 fn d_kind() -> SchemeKind {
@@ -209,6 +216,7 @@ impl Default for Scheme {
             gamma: d_gamma(),
             free_surface_beta: d_beta(),
             negative_pressure: d_negative_pressure(),
+            density_band: d_density_band(),
         }
     }
 }
@@ -612,6 +620,10 @@ impl Case {
                 "scheme.free_surface_beta",
                 format!("{} is not allowed: β must lie in (0, 1]", s.free_surface_beta),
             );
+        }
+        let band = s.density_band;
+        if !(band[0].is_finite() && band[1].is_finite() && band[0] >= 0.0 && band[0] < 1.0 && band[1] > 1.0) {
+            return err("scheme.density_band", format!("{band:?} is not allowed: [min, max] with 0 ≤ min < 1 < max"));
         }
         let t = &self.time;
         match t.dt {

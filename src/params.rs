@@ -57,8 +57,9 @@ pub struct SimParams {
     pub epsilon: f32,
     /// 2/3 of eq (5), passed rather than written as a literal so both sides use the same bits.
     pub two_thirds: f32,
-    pub _pad0: u32,
-    pub _pad1: u32,
+    /// The band of ρ/ρ0 outside which a run stops (blow-up detection).
+    pub density_min: f32,
+    pub density_max: f32,
 }
 
 /// The per-step uniform of the GPU passes (twin of `Step` in shaders/prelude.wgsl): the body
@@ -135,8 +136,8 @@ impl SimParams {
             inv_column_width: (1.0 / case.tank.width) as f32,
             epsilon: case.output.pressure_smoothing as f32,
             two_thirds: 2.0f32 / 3.0f32,
-            _pad0: 0,
-            _pad1: 0,
+            density_min: case.scheme.density_band[0] as f32,
+            density_max: case.scheme.density_band[1] as f32,
         }
     }
 

@@ -3,7 +3,7 @@
 
 use crate::backend::{Backend, CpuBackend, ParticleSnapshot};
 use crate::case::Case;
-use crate::cpu::{CpuSolver, OutsideGrid, StepProbes};
+use crate::cpu::{CpuSolver, Fault, StepProbes};
 use crate::excitation::{Forcing, gravity};
 use crate::gpu::{self, GpuSolver};
 use crate::params::SimParams;
@@ -12,27 +12,33 @@ use crate::setup::{Setup, WallProbes};
 use crate::theory::Housner;
 use std::fmt;
 
-/// Why a step could not be taken.
+/// Why a step stopped the run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StepError {
     pub step: u64,
     pub t: f64,
-    pub outside: OutsideGrid,
+    pub fault: Fault,
     pub acoustic_cfl: f64,
 }
 
 impl fmt::Display for StepError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let what = if self.outside.x.is_finite() && self.outside.y.is_finite() {
-            format!("left the computational domain at ({:.4}, {:.4}) m", self.outside.x, self.outside.y)
-        } else {
-            "left the computational domain or has a non-finite position (the solution blew up)".to_string()
+        let what = match self.fault {
+            Fault::OutsideGrid { x, y, .. } if x.is_finite() && y.is_finite() => {
+                format!("left the computational domain at ({x:.4}, {y:.4}) m")
+            }
+            Fault::OutsideGrid { .. } => "left the computational domain or has a non-finite position".to_string(),
+            Fault::Density { ratio, .. } => format!("has ρ/ρ0 = {ratio:.4}, outside scheme.density_band"),
+            Fault::NonFinite { .. } => "has a non-finite acceleration".to_string(),
         };
         write!(
             f,
-            "step {} (t = {:.4} s): particle {} {what}. The acoustic CFL number c0·dt/h is {:.3}; \
+            "step {} (t = {:.4} s): particle {} {what}: the solution blew up. The acoustic CFL number c0·dt/h is {:.3}; \
              try a smaller time step (e.g. time.dt = \"cfl\" with time.cfl = 0.25) or scheme.negative_pressure = \"clamp\"",
-            self.step, self.t, self.outside.index, self.acoustic_cfl
+            self.step,
+            self.t,
+            self.fault.id(),
+            self.acoustic_cfl
         )
     }
 }
@@ -176,12 +182,7 @@ impl Simulation {
             Err(f) => {
                 let step = self.step + f.index as u64;
                 self.step = step;
-                Err(StepError {
-                    step,
-                    t: self.time_of(step),
-                    outside: f.outside,
-                    acoustic_cfl: self.case.acoustic_cfl(),
-                })
+                Err(StepError { step, t: self.time_of(step), fault: f.fault, acoustic_cfl: self.case.acoustic_cfl() })
             }
         }
     }

@@ -54,6 +54,9 @@ fn random_particles(n: usize, seed: u64) -> Particles {
     p.inv_column_width = 9.0 / side;
     // Random overlaps give huge pressures: a small step keeps every particle in the box.
     p.dt = 1e-6;
+    // Random overlaps give densities far outside any physical band: no blow-up detection here.
+    p.density_min = 0.0;
+    p.density_max = f32::MAX;
     // Keep the negative pressures: exercise both branches of the EOS.
     p.clamp_negative = 0;
     (p, pos, vel, kind, watched)
@@ -273,5 +276,42 @@ fn baffled_tank_and_dam_break_gpu_equals_cpu() {
         assert_same_probes(&pg, &pc, file);
         assert_eq!(bits(&sg.pos), bits(&sc.pos), "{file}: positions");
         assert_eq!(bits(&sg.p), bits(&sc.p), "{file}: pressures");
+    }
+}
+
+/// Blow-up detection: both backends stop at the same step, naming the same particle and fault.
+/// A density band tighter than the flow (ρ/ρ0 ≤ 1.005) trips during settling; the literal scheme
+/// (negative pressures kept) blows up on its own.
+#[test]
+fn both_backends_detect_the_same_blow_up() {
+    let _ = device();
+    let gpu = BackendChoice::Gpu { adapter: Some("vulkan".into()), profile: false, workgroup: DEFAULT_WORKGROUP };
+    for overrides in [vec!["scheme.density_band=[0.0, 1.005]"], vec!["scheme.negative_pressure=\"keep\""]] {
+        let case = common::paper(&overrides).case;
+        let run = |choice: &BackendChoice| {
+            let mut sim = Simulation::new(&case, choice).unwrap();
+            let mut p = vec![];
+            let mut err = None;
+            while err.is_none() && sim.step < 1500 {
+                if let Err(e) = sim.compute_batch(100, &mut p) {
+                    err = Some(e);
+                }
+            }
+            (err.expect("the run must blow up"), p.len())
+        };
+        let (eg, ng) = run(&gpu);
+        let (ec, nc) = run(&BackendChoice::Cpu);
+        assert_eq!(eg.step, ec.step, "{overrides:?}: step");
+        assert_eq!(eg.fault.id(), ec.fault.id(), "{overrides:?}: particle");
+        assert_eq!(
+            std::mem::discriminant(&eg.fault),
+            std::mem::discriminant(&ec.fault),
+            "{overrides:?}: {:?} / {:?}",
+            eg.fault,
+            ec.fault
+        );
+        assert_eq!(ng, nc, "probes recorded up to the failure");
+        assert_eq!(ng as u64, ec.step);
+        eprintln!("{overrides:?}: {ec}");
     }
 }

@@ -46,7 +46,7 @@ fn grid_neighbours_equal_brute_force_including_cell_edges() {
     let mut cursor = vec![0; grid.n_cells()];
     let mut sorted = vec![0; n];
     let id: Vec<u32> = (0..n as u32).collect();
-    grid_count(&p, &pos, &mut cell, &mut count).unwrap();
+    grid_count(&p, &pos, &id, &mut cell, &mut count).unwrap();
     grid_scan(&count, &mut start);
     grid_scatter(&cell, &start, &mut cursor, &mut sorted);
     cell_sort(&start, &id, &mut sorted);
@@ -91,9 +91,15 @@ fn particle_outside_the_grid_is_an_error() {
     let p = params_for(&grid, 3, 0.052);
     let mut cell = vec![0; 3];
     let mut count = vec![0; grid.n_cells()];
+    let id = [7u32, 5, 9];
     for bad in [[-1e-6f32, 0.2], [0.2, grid.ny as f32 * grid.cell + 1e-3], [f32::NAN, 0.1], [0.1, f32::INFINITY]] {
         let pos = vec![[0.1, 0.1], bad, [0.2, 0.2]];
-        let e = grid_count(&p, &pos, &mut cell, &mut count).unwrap_err();
-        assert_eq!(e.index, 1);
+        let e = grid_count(&p, &pos, &id, &mut cell, &mut count).unwrap_err();
+        assert_eq!(e.id, 5);
+        // Counted in cell 0, so the histogram still holds every particle.
+        assert_eq!(count.iter().sum::<u32>(), 3);
     }
+    // Two outside: the larger id is reported (the GPU's atomicMax).
+    let e = grid_count(&p, &[[-1.0, 0.0], [0.1, 0.1], [9.0, 9.0]], &id, &mut cell, &mut count).unwrap_err();
+    assert_eq!(e.id, 9);
 }

@@ -53,7 +53,7 @@ fn params_and_step_structs_match_rust() {
         n_particles, grid_nx, grid_ny, clamp_negative, grid_origin_x, grid_origin_y, inv_cell, mass,
         h, inv_h, sigma, grad_sigma, support2, rho0, inv_rho0, eos_b, gamma, fs_beta, viscosity,
         alpha_pi, beta_pi, c_pi, phi2, dt, gravity, n_watched, n_columns, inv_column_width, epsilon,
-        two_thirds, _pad0, _pad1);
+        two_thirds, density_min, density_max);
     assert_eq!(wgsl, rust);
     assert_eq!(size as usize, size_of::<SimParams>());
     let (wgsl, size) = layout(&m, "Step");

@@ -6,6 +6,7 @@
 
 pub mod cell_sort;
 pub mod density;
+pub mod faults;
 pub mod force;
 pub mod grid_count;
 pub mod grid_scan;
@@ -19,6 +20,7 @@ pub mod surface_eos_strain;
 
 pub use cell_sort::cell_sort;
 pub use density::density;
+pub use faults::Fault;
 pub use force::force;
 pub use grid_count::{OutsideGrid, grid_count};
 pub use grid_scan::grid_scan;
@@ -115,12 +117,15 @@ impl CpuSolver {
 
     /// Bins, sorts and reorders the particles, then computes densities, stresses and
     /// accelerations at the current positions, with body force `body` (m/s²).
-    pub fn compute(&mut self, body: [f32; 2]) -> Result<(), OutsideGrid> {
+    pub fn compute(&mut self, body: [f32; 2]) -> Result<(), Fault> {
         let p = &self.params;
         let s = &mut self.state;
         let mut clock = PassClock::start(self.timers.is_some());
-        grid_count(p, &s.pos, &mut s.cell, &mut s.cell_count)
-            .map_err(|e| OutsideGrid { index: s.id[e.index] as usize, ..e })?;
+        grid_count(p, &s.pos, &s.id, &mut s.cell, &mut s.cell_count).map_err(|e| Fault::OutsideGrid {
+            id: e.id,
+            x: e.x,
+            y: e.y,
+        })?;
         clock.lap(1);
         grid_scan(&s.cell_count, &mut s.cell_start);
         clock.lap(2);
@@ -169,6 +174,13 @@ impl CpuSolver {
             }
         }
         clock.add_to(&mut self.timers);
+        // The checks of the shaders, in their order: density band, then accelerations.
+        if let Some(f) = faults::density_fault(p, &s.id, &s.rho) {
+            return Err(f);
+        }
+        if let Some(f) = faults::acceleration_fault(&s.id, &s.kind, &s.acc) {
+            return Err(f);
+        }
         Ok(())
     }
 

@@ -11,12 +11,15 @@ pub mod scan;
 
 use crate::backend::{Backend, BatchFailure, ParticleSnapshot};
 use crate::cpu::probes::REDUCE;
-use crate::cpu::{OutsideGrid, StepProbes};
+use crate::cpu::{Fault, StepProbes};
 use crate::params::{SimParams, StepUniform};
 use context::GpuContext;
 use pipelines::{Pass, bind, particle_pass, scan_pass};
 use scan::GpuScan;
 use wgpu::util::DeviceExt;
+
+/// Fault words per step slot (twin of FAULTS in prelude.wgsl).
+const FAULTS: u64 = 3;
 
 /// The most storage buffers one pass binds (reorder and probes).
 pub const MAX_STORAGE_BUFFERS: u32 = 12;
@@ -230,11 +233,12 @@ impl GpuSolver {
         let columns = storage(d, 4 * nc * b, "columns");
         // REDUCE partial sums (scratch), then one total per step of the batch.
         let energy = storage(d, 4 * (REDUCE as u64 + b), "energy");
-        let error = storage(d, 4 * b, "error");
+        // FAULTS words per step: outside the grid, density out of band, non-finite acceleration.
+        let error = storage(d, 4 * FAULTS * b, "error");
         let staging = d.create_buffer(&wgpu::BufferDescriptor {
             label: Some("staging"),
             // Big enough for the probes of a batch and for the largest single array.
-            size: (4 * (nw + nc + 2) * b + 4 * REDUCE as u64 + 32)
+            size: (4 * (nw + nc + 1 + FAULTS) * b + 4 * REDUCE as u64 + 32)
                 .max(16 * n + 16)
                 .max(4 * (n_cells as u64 + 1) + 16)
                 .max(64),
@@ -288,8 +292,20 @@ impl GpuSolver {
                     ],
                 ),
                 density: bind(d, &passes.density, pb, su, &[&start, &s.pos, &rho_sum]),
-                surface: bind(d, &passes.surface, pb, su, &[&start, &s.pos, &s.vpred, &rho_sum, &rho, &stress]),
-                force: bind(d, &passes.force, pb, su, &[&start, &s.pos, &s.vpred, &s.kind, &rho, &stress, &acc]),
+                surface: bind(
+                    d,
+                    &passes.surface,
+                    pb,
+                    su,
+                    &[&start, &s.pos, &s.vpred, &rho_sum, &rho, &stress, &s.id, &error],
+                ),
+                force: bind(
+                    d,
+                    &passes.force,
+                    pb,
+                    su,
+                    &[&start, &s.pos, &s.vpred, &s.kind, &rho, &stress, &acc, &s.id, &error],
+                ),
                 probes: bind(
                     d,
                     &passes.probes,
@@ -661,7 +677,7 @@ impl GpuSolver {
             (&self.wall_p, 4 * nw * b),
             (&self.columns, 4 * nc * b),
             (&self.energy, 4 * (REDUCE as u64 + b)),
-            (&self.error, 4 * b),
+            (&self.error, 4 * FAULTS * b),
         ];
         let d = self.read_back(enc, &parts);
         self.read_profile();
@@ -671,9 +687,19 @@ impl GpuSolver {
         let energy: Vec<f32> = bytemuck::pod_collect_to_vec(&d[2]);
         let error: Vec<u32> = bytemuck::pod_collect_to_vec(&d[3]);
         for i in 0..nb {
-            if error[i] != 0 {
-                let outside = OutsideGrid { index: (error[i] - 1) as usize, x: f32::NAN, y: f32::NAN };
-                return Err(BatchFailure { index: i, outside });
+            // In the order the CPU checks them: grid, density band, accelerations.
+            let e = &error[i * FAULTS as usize..(i + 1) * FAULTS as usize];
+            let fault = if e[0] != 0 {
+                Some(Fault::OutsideGrid { id: (e[0] - 1) as usize, x: f32::NAN, y: f32::NAN })
+            } else if e[1] != 0 {
+                Some(Fault::Density { id: (e[1] - 1) as usize, ratio: f32::NAN })
+            } else if e[2] != 0 {
+                Some(Fault::NonFinite { id: (e[2] - 1) as usize })
+            } else {
+                None
+            };
+            if let Some(fault) = fault {
+                return Err(BatchFailure { index: i, fault });
             }
             out.push(StepProbes {
                 wall_pressure: wall[i * nw as usize..(i + 1) * nw as usize].to_vec(),

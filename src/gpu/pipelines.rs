@@ -33,10 +33,10 @@ pub const DENSITY: PassSpec =
 pub const SURFACE_EOS_STRAIN: PassSpec = PassSpec {
     name: "surface_eos_strain",
     source: include_str!("../../shaders/surface_eos_strain.wgsl"),
-    storage: &[R, R, R, R, W, W],
+    storage: &[R, R, R, R, W, W, R, W],
 };
 pub const FORCE: PassSpec =
-    PassSpec { name: "force", source: include_str!("../../shaders/force.wgsl"), storage: &[R, R, R, R, R, R, W] };
+    PassSpec { name: "force", source: include_str!("../../shaders/force.wgsl"), storage: &[R, R, R, R, R, R, W, R, W] };
 pub const LEAPFROG: PassSpec =
     PassSpec { name: "leapfrog", source: include_str!("../../shaders/leapfrog.wgsl"), storage: &[R, R, W, W, W] };
 pub const PROBES: PassSpec = PassSpec {
