@@ -14,6 +14,17 @@ pub struct ParticleSnapshot {
     pub kind: Vec<u32>,
 }
 
+/// The state at a step boundary (every computed step advanced), by id: what a checkpoint holds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoundaryState {
+    pub pos: Vec<[f32; 2]>,
+    /// v_{n−½}, the leap-frog half-step velocity
+    pub vel: Vec<[f32; 2]>,
+    /// vₙ predicted for the viscous terms
+    pub vpred: Vec<[f32; 2]>,
+    pub kind: Vec<u32>,
+}
+
 /// A step of a batch that stopped the run: its index in the batch and why.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BatchFailure {
@@ -33,6 +44,12 @@ pub trait Backend {
     /// The state of the last computed step, by id.
     fn snapshot(&mut self) -> ParticleSnapshot;
 
+    /// Advances the last computed step if it is not yet: the state then sits at a step boundary.
+    fn advance_pending(&mut self);
+
+    /// The state at a step boundary (call `advance_pending` first), by id.
+    fn boundary_state(&mut self) -> BoundaryState;
+
     /// Per-pass seconds per step, when the backend was asked to profile.
     fn profile(&self) -> Option<Vec<(String, f64)>> {
         None
@@ -44,12 +61,13 @@ pub struct CpuBackend {
     pub solver: CpuSolver,
     pub watched: Vec<u32>,
     pub threads: usize,
-    computed: bool,
+    /// The last computed step is not advanced yet.
+    pending: bool,
 }
 
 impl CpuBackend {
     pub fn new(solver: CpuSolver, watched: Vec<u32>) -> Self {
-        CpuBackend { solver, watched, threads: rayon::current_num_threads(), computed: false }
+        CpuBackend { solver, watched, threads: rayon::current_num_threads(), pending: false }
     }
 }
 
@@ -60,16 +78,31 @@ impl Backend for CpuBackend {
 
     fn compute_steps(&mut self, bodies: &[[f32; 2]], out: &mut Vec<StepProbes>) -> Result<(), BatchFailure> {
         for (index, &body) in bodies.iter().enumerate() {
-            if self.computed {
-                self.solver.advance();
-            }
+            self.advance_pending();
             self.solver.compute(body).map_err(|fault| BatchFailure { index, fault })?;
-            self.computed = true;
+            self.pending = true;
             let mut p = StepProbes { wall_pressure: vec![], column_top: vec![], kinetic_energy: 0.0 };
             self.solver.probe(&self.watched, &mut p);
             out.push(p);
         }
         Ok(())
+    }
+
+    fn advance_pending(&mut self) {
+        if self.pending {
+            self.solver.advance();
+            self.pending = false;
+        }
+    }
+
+    fn boundary_state(&mut self) -> BoundaryState {
+        let s = &self.solver;
+        BoundaryState {
+            pos: s.by_id(&s.state.pos),
+            vel: s.by_id(&s.state.vel),
+            vpred: s.by_id(&s.state.vpred),
+            kind: s.by_id(&s.state.kind),
+        }
     }
 
     fn profile(&self) -> Option<Vec<(String, f64)>> {

@@ -333,6 +333,9 @@ pub struct Output {
     /// Also write the snapshots as VTK (.vtu files and .pvd collections) for ParaView.
     #[serde(default = "d_vtk")]
     pub vtk: bool,
+    /// Steps between checkpoints (`checkpoint.bin`); 0: only on Ctrl-C / SIGTERM.
+    #[serde(default)]
+    pub checkpoint_every: u64,
 }
 
 fn d_vtk() -> bool {
@@ -368,6 +371,7 @@ impl Default for Output {
             time_window: d_window(),
             wave_strip: d_strip(),
             vtk: d_vtk(),
+            checkpoint_every: 0,
         }
     }
 }

@@ -10,6 +10,7 @@ pub mod backend;
 pub mod bench;
 pub mod case;
 pub mod check;
+pub mod checkpoint;
 pub mod cpu;
 pub mod excitation;
 pub mod gpu;

@@ -72,8 +72,13 @@ enum BenchWhich {
 enum Command {
     /// Run a case file and write its outputs.
     Run {
-        /// The case file (TOML).
-        case: PathBuf,
+        /// The case file (TOML); not with --resume.
+        #[arg(required_unless_present = "resume")]
+        case: Option<PathBuf>,
+        /// Continue the run in RUN_DIR from its checkpoint.bin (same backend and adapter for
+        /// bit-identical results).
+        #[arg(long, value_name = "RUN_DIR", conflicts_with_all = ["case", "out", "set", "force"])]
+        resume: Option<PathBuf>,
         /// Output directory (default: the case's output.directory).
         #[arg(long)]
         out: Option<PathBuf>,
@@ -268,10 +273,26 @@ fn main() -> ExitCode {
                 ExitCode::from(1)
             }
         },
-        Command::Run { case, out, backend, adapter, profile, workgroup, set, threads, force, quiet, report } => {
-            let loaded = match load_case(&case, &set) {
-                Ok(l) => l,
-                Err(code) => return code,
+        Command::Run {
+            case,
+            resume,
+            out,
+            backend,
+            adapter,
+            profile,
+            workgroup,
+            set,
+            threads,
+            force,
+            quiet,
+            report,
+        } => {
+            let loaded = match &case {
+                Some(c) => match load_case(c, &set) {
+                    Ok(l) => Some(l),
+                    Err(code) => return code,
+                },
+                None => None,
             };
             let threads = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
             if threads == 0 {
@@ -285,10 +306,23 @@ fn main() -> ExitCode {
                     return ExitCode::from(1);
                 }
             };
-            let out_dir = out.unwrap_or_else(|| PathBuf::from(&loaded.case.output.directory));
+            let out_dir = match (&resume, &loaded) {
+                (Some(dir), _) => dir.clone(),
+                (None, Some(l)) => out.unwrap_or_else(|| PathBuf::from(&l.case.output.directory)),
+                (None, None) => unreachable!("clap requires a case or --resume"),
+            };
             let backend = backend.choice(adapter, profile, workgroup);
             let opts = RunOptions { out_dir, force, quiet, threads, backend };
-            match pool.install(|| run_case(&loaded, &opts)) {
+            // Ctrl-C and SIGTERM ask the run to checkpoint and stop after the current batch.
+            if let Err(e) = ctrlc::set_handler(|| sloshsph::run::STOP.store(true, std::sync::atomic::Ordering::SeqCst))
+            {
+                eprintln!("warning: cannot catch Ctrl-C / SIGTERM ({e}); an interrupted run will not checkpoint");
+            }
+            let result = pool.install(|| match &loaded {
+                Some(l) => run_case(l, &opts),
+                None => sloshsph::run::resume_run(&opts),
+            });
+            match result {
                 Ok(s) if s.status == "completed" => {
                     if report {
                         match sloshsph::report::report(&opts.out_dir) {
@@ -301,6 +335,7 @@ fn main() -> ExitCode {
                     }
                     ExitCode::SUCCESS
                 }
+                Ok(s) if s.status == "interrupted" => ExitCode::from(130),
                 Ok(s) => {
                     eprintln!("error: {}", s.message.unwrap_or_default());
                     ExitCode::from(1)

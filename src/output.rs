@@ -92,6 +92,24 @@ impl CsvOut {
         Ok(CsvOut { w: csv::Writer::from_writer(BufWriter::new(f)), path })
     }
 
+    /// Continues a file written up to `len` bytes (a resumed run): later bytes are cut off.
+    pub fn append(path: PathBuf, len: u64) -> Result<Self, String> {
+        use std::io::{Seek, SeekFrom};
+        let mut f = fs::OpenOptions::new()
+            .write(true)
+            .open(&path)
+            .map_err(|e| format!("cannot open {}: {e}", path.display()))?;
+        f.set_len(len)
+            .and_then(|_| f.seek(SeekFrom::End(0)))
+            .map_err(|e| format!("cannot cut {} to {len} bytes: {e}", path.display()))?;
+        Ok(CsvOut { w: csv::WriterBuilder::new().has_headers(false).from_writer(BufWriter::new(f)), path })
+    }
+
+    /// Bytes written so far (after a flush).
+    pub fn bytes_written(&self) -> Result<u64, String> {
+        fs::metadata(&self.path).map(|m| m.len()).map_err(|e| format!("cannot stat {}: {e}", self.path.display()))
+    }
+
     pub fn row<T: Serialize>(&mut self, r: &T) -> Result<(), String> {
         self.w.serialize(r).map_err(|e| format!("cannot write {}: {e}", self.path.display()))
     }

@@ -19,7 +19,7 @@ use crate::cpu::StepProbes;
 use std::collections::VecDeque;
 
 /// The surface measures of one step.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Surface {
     pub eta_left: f64,
     pub eta_right: f64,
@@ -89,6 +89,16 @@ impl TimeWindow {
 
     pub fn half(&self) -> u64 {
         self.half
+    }
+
+    /// The samples held (for a checkpoint).
+    pub fn samples(&self) -> Vec<(u64, Vec<f32>)> {
+        self.samples.iter().cloned().collect()
+    }
+
+    /// A window holding these samples (from a checkpoint).
+    pub fn from_samples(half: u32, samples: Vec<(u64, Vec<f32>)>) -> Self {
+        TimeWindow { half: half as u64, samples: samples.into() }
     }
 
     /// Records one step's wall pressures (steps must come in order).

@@ -62,6 +62,7 @@ pub struct Counts {
 }
 
 /// An output step waiting for the later half of its time window.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 struct Pending {
     step: u64,
     t: f64,
@@ -96,12 +97,39 @@ impl From<String> for RunError {
     }
 }
 
+/// Set by Ctrl-C / SIGTERM: the run writes a checkpoint after the current batch and stops.
+pub static STOP: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
 /// Runs the case; returns the summary (also written). A run that fails midway (a particle
 /// leaves the domain) returns its summary with status "failed" and keeps all it recorded.
 pub fn run_case(loaded: &LoadedCase, opts: &RunOptions) -> Result<Summary, RunError> {
+    drive(loaded, opts, None)
+}
+
+/// Continues the run in `opts.out_dir` from its `checkpoint.bin`.
+pub fn resume_run(opts: &RunOptions) -> Result<Summary, RunError> {
+    let (header, state) =
+        crate::checkpoint::read(&opts.out_dir.join(crate::checkpoint::FILE)).map_err(RunError::OutputDir)?;
+    let loaded = LoadedCase {
+        case: header.case.clone(),
+        file: header.case_file.clone(),
+        text: String::new(),
+        overrides: header.overrides.clone(),
+    };
+    drive(&loaded, opts, Some((header, state)))
+}
+
+fn drive(
+    loaded: &LoadedCase,
+    opts: &RunOptions,
+    resume: Option<(crate::checkpoint::Header, crate::backend::BoundaryState)>,
+) -> Result<Summary, RunError> {
     let case = &loaded.case;
-    let mut sim = Simulation::new(case, &opts.backend).map_err(RunError::Backend)?;
-    output::prepare_dir(&opts.out_dir, opts.force).map_err(RunError::OutputDir)?;
+    let mut sim =
+        Simulation::start(case, &opts.backend, resume.as_ref().map(|(h, s)| (s, h.step))).map_err(RunError::Backend)?;
+    if resume.is_none() {
+        output::prepare_dir(&opts.out_dir, opts.force).map_err(RunError::OutputDir)?;
+    }
     let say = |s: String| {
         if !opts.quiet {
             eprintln!("{s}");
@@ -140,12 +168,28 @@ pub fn run_case(loaded: &LoadedCase, opts: &RunOptions) -> Result<Summary, RunEr
         say(note.clone());
     }
 
-    let mut ts = CsvOut::create(opts.out_dir.join("timeseries.csv"))?;
-    let mut wp = CsvOut::create(opts.out_dir.join("wall_pressure.csv"))?;
+    let (mut ts, mut wp) = match &resume {
+        None => (
+            CsvOut::create(opts.out_dir.join("timeseries.csv"))?,
+            CsvOut::create(opts.out_dir.join("wall_pressure.csv"))?,
+        ),
+        Some((h, _)) => (
+            CsvOut::append(opts.out_dir.join("timeseries.csv"), h.timeseries_len)?,
+            CsvOut::append(opts.out_dir.join("wall_pressure.csv"), h.wall_pressure_len)?,
+        ),
+    };
     let every = case.output_every();
     let snap_every = case.snapshot_every();
-    let mut window = TimeWindow::new(case.output.time_window);
-    let mut pending: VecDeque<Pending> = VecDeque::new();
+    let ck_every = case.output.checkpoint_every;
+    let (mut window, mut pending, mut vtk_index, mut n) = match resume {
+        None => (TimeWindow::new(case.output.time_window), VecDeque::new(), Vec::new(), 0u64),
+        Some((h, _)) => {
+            let pending: Vec<Pending> =
+                serde_json::from_value(h.pending).map_err(|e| RunError::OutputDir(format!("checkpoint: {e}")))?;
+            (TimeWindow::from_samples(case.output.time_window, h.window), pending.into(), h.vtk_index, h.step)
+        }
+    };
+    let mut interrupted = false;
     let dx = case.particles.spacing;
     let n_left = sim.wall_probes.left.len();
     let n_right = sim.wall_probes.right.len();
@@ -201,9 +245,6 @@ pub fn run_case(loaded: &LoadedCase, opts: &RunOptions) -> Result<Summary, RunEr
         };
 
     let mut batch = Vec::with_capacity(GPU_BATCH);
-    // (time, fluid file, wall file) of the VTK snapshots written so far.
-    let mut vtk_index: Vec<(f64, String, String)> = Vec::new();
-    let mut n = 0u64;
     while n < steps {
         // A batch ends at the next snapshot step, so that its state can be read.
         let mut end = steps.min(n + GPU_BATCH as u64);
@@ -212,6 +253,10 @@ pub fn run_case(loaded: &LoadedCase, opts: &RunOptions) -> Result<Summary, RunEr
             if next < end {
                 end = next + 1;
             }
+        }
+        // … and at the next checkpoint step.
+        if let Some(k) = n.checked_div(ck_every) {
+            end = end.min((k + 1) * ck_every);
         }
         batch.clear();
         let res = sim.compute_batch((end - n) as usize, &mut batch);
@@ -242,10 +287,40 @@ pub fn run_case(loaded: &LoadedCase, opts: &RunOptions) -> Result<Summary, RunEr
         }
         n = end;
         progress.update(n, sim.time_of(n), &started, &mut last_report);
+        let stop = STOP.load(std::sync::atomic::Ordering::SeqCst);
+        if (ck_every > 0 && n.is_multiple_of(ck_every) && n < steps) || (stop && n < steps) {
+            ts.flush()?;
+            wp.flush()?;
+            sim.backend.advance_pending();
+            let state = sim.backend.boundary_state();
+            let header = crate::checkpoint::Header {
+                version: crate::checkpoint::VERSION,
+                case_file: loaded.file.clone(),
+                overrides: loaded.overrides.clone(),
+                case: case.clone(),
+                step: n,
+                window: window.samples(),
+                pending: serde_json::to_value(pending.iter().collect::<Vec<_>>()).map_err(|e| e.to_string())?,
+                vtk_index: vtk_index.clone(),
+                timeseries_len: ts.bytes_written()?,
+                wall_pressure_len: wp.bytes_written()?,
+            };
+            crate::checkpoint::write(&opts.out_dir.join(crate::checkpoint::FILE), &header, &state)?;
+            if stop {
+                interrupted = true;
+                say(format!(
+                    "interrupted at step {n} (t = {:.4} s): checkpoint written; continue with --resume {}",
+                    sim.time_of(n),
+                    opts.out_dir.display()
+                ));
+                break;
+            }
+        }
     }
     progress.finish();
-    // The last output steps get the part of their window that exists.
-    while let Some(pd) = pending.pop_front() {
+    // The last output steps get the part of their window that exists (not when interrupted:
+    // the resumed run emits them with their full windows).
+    while !interrupted && let Some(pd) = pending.pop_front() {
         emit(&pd, &window, &mut ts, &mut wp, &sim)?;
     }
     let wall = started.elapsed().as_secs_f64();
@@ -263,7 +338,13 @@ pub fn run_case(loaded: &LoadedCase, opts: &RunOptions) -> Result<Summary, RunEr
         t_end: sim.time_of(sim.step),
         wall_seconds: wall,
         particle_steps_per_second: (sim.step as f64 * (sim.n_fluid + sim.n_wall) as f64) / wall.max(1e-9),
-        status: if failure.is_some() { "failed".into() } else { "completed".into() },
+        status: if failure.is_some() {
+            "failed".into()
+        } else if interrupted {
+            "interrupted".into()
+        } else {
+            "completed".into()
+        },
         message: failure,
         profile: sim.backend.profile(),
     };

@@ -1,7 +1,7 @@
 //! A case set up on a backend: the particles, the probes and the references, stepped in batches.
 //! Used by `run` (which adds the outputs) and directly by tests.
 
-use crate::backend::{Backend, CpuBackend, ParticleSnapshot};
+use crate::backend::{Backend, BoundaryState, CpuBackend, ParticleSnapshot};
 use crate::case::Case;
 use crate::cpu::{CpuSolver, Fault, StepProbes};
 use crate::excitation::{Forcing, gravity};
@@ -89,6 +89,11 @@ impl Simulation {
     }
 
     pub fn new(case: &Case, choice: &BackendChoice) -> Result<Self, String> {
+        Self::start(case, choice, None)
+    }
+
+    /// As `new`; with `restore`, from a state at a step boundary after that many steps.
+    pub fn start(case: &Case, choice: &BackendChoice, restore: Option<(&BoundaryState, u64)>) -> Result<Self, String> {
         let forcing = Forcing::from_case(case).map_err(|e| e.to_string())?;
         let setup = Setup::from_case(case);
         let columns = Columns::new(case.tank.width, case.particles.spacing, case.output.wave_strip, case.fluid.depth);
@@ -104,26 +109,32 @@ impl Simulation {
             half_width: 0.5 * case.tank.width,
         };
         let n = setup.pos.len() as u64;
+        let (pos, vel, vpred, kind, steps) = match restore {
+            Some((s, k)) => {
+                if s.pos.len() != setup.pos.len() {
+                    return Err(format!(
+                        "the checkpoint holds {} particles, the case {}",
+                        s.pos.len(),
+                        setup.pos.len()
+                    ));
+                }
+                (s.pos.clone(), s.vel.clone(), s.vpred.clone(), s.kind.clone(), k)
+            }
+            None => (setup.pos.clone(), setup.vel.clone(), setup.vel.clone(), setup.kind.clone(), 0),
+        };
         let max_binding = 16 * n.max(GPU_BATCH as u64 * (watched.len() as u64 + columns.n as u64));
         let open_gpu = |adapter: &Option<String>, hardware_only: bool, profile: bool, workgroup: u32| {
             gpu::context::open(adapter.as_deref(), hardware_only, max_binding, profile).map(|ctx| {
-                Box::new(GpuSolver::new(
-                    ctx,
-                    params,
-                    &setup.pos,
-                    &setup.vel,
-                    &setup.kind,
-                    &watched,
-                    GPU_BATCH,
-                    workgroup,
+                Box::new(GpuSolver::with_state(
+                    ctx, params, &pos, &vel, &vpred, &kind, &watched, GPU_BATCH, workgroup, steps,
                 )) as Box<dyn Backend>
             })
         };
         let cpu = || {
-            Box::new(CpuBackend::new(
-                CpuSolver::new(params, setup.pos.clone(), setup.vel.clone(), setup.kind.clone()),
-                watched.clone(),
-            )) as Box<dyn Backend>
+            let mut solver = CpuSolver::new(params, pos.clone(), vel.clone(), kind.clone());
+            solver.state.vpred = vpred.clone();
+            solver.first_step = steps == 0;
+            Box::new(CpuBackend::new(solver, watched.clone())) as Box<dyn Backend>
         };
         let (backend, backend_note) = match choice {
             BackendChoice::Cpu => (cpu(), None),
@@ -146,7 +157,7 @@ impl Simulation {
             backend_note,
             columns,
             housner,
-            step: 0,
+            step: steps,
             forcing,
         })
     }

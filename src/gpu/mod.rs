@@ -9,7 +9,7 @@ pub mod context;
 pub mod pipelines;
 pub mod scan;
 
-use crate::backend::{Backend, BatchFailure, ParticleSnapshot};
+use crate::backend::{Backend, BatchFailure, BoundaryState, ParticleSnapshot};
 use crate::cpu::probes::REDUCE;
 use crate::cpu::{Fault, StepProbes};
 use crate::params::{SimParams, StepUniform};
@@ -132,6 +132,8 @@ pub struct GpuSolver {
     cur: usize,
     /// Steps computed so far.
     computed: u64,
+    /// The last computed step is not advanced yet.
+    pending: bool,
     batch_cap: usize,
     n_cells: u32,
     timestamps: Option<(wgpu::QuerySet, wgpu::Buffer, wgpu::Buffer)>,
@@ -192,6 +194,23 @@ impl GpuSolver {
         batch_cap: usize,
         workgroup: u32,
     ) -> Self {
+        Self::with_state(ctx, params, pos, vel, vel, kind, watched, batch_cap, workgroup, 0)
+    }
+
+    /// As `new`, from a state at a step boundary after `steps` steps (a checkpoint).
+    #[allow(clippy::too_many_arguments)]
+    pub fn with_state(
+        ctx: GpuContext,
+        params: SimParams,
+        pos: &[[f32; 2]],
+        vel: &[[f32; 2]],
+        vpred: &[[f32; 2]],
+        kind: &[u32],
+        watched: &[u32],
+        batch_cap: usize,
+        workgroup: u32,
+        steps: u64,
+    ) -> Self {
         let d = &ctx.device;
         let n = pos.len() as u64;
         let n_cells = params.grid_nx * params.grid_ny;
@@ -199,7 +218,7 @@ impl GpuSolver {
         let set = |k: usize| StateSet {
             pos: storage_init(d, bytemuck::cast_slice(pos), &format!("pos{k}")),
             vel: storage_init(d, bytemuck::cast_slice(vel), &format!("vel{k}")),
-            vpred: storage_init(d, bytemuck::cast_slice(vel), &format!("vpred{k}")),
+            vpred: storage_init(d, bytemuck::cast_slice(vpred), &format!("vpred{k}")),
             kind: storage_init(d, bytemuck::cast_slice(kind), &format!("kind{k}")),
             id: storage_init(d, bytemuck::cast_slice(&ids), &format!("id{k}")),
         };
@@ -374,7 +393,8 @@ impl GpuSolver {
             error,
             staging,
             cur: 0,
-            computed: 0,
+            computed: steps,
+            pending: false,
             batch_cap,
             n_cells,
             timestamps,
@@ -576,6 +596,46 @@ impl Backend for GpuSolver {
         snap
     }
 
+    fn advance_pending(&mut self) {
+        if !self.pending {
+            return;
+        }
+        let s = StepUniform { body_x: 0.0, body_y: 0.0, first_step: (self.computed == 1) as u32, slot: 0 };
+        self.ctx.queue.write_buffer(&self.steps_uniform, 0, bytemuck::bytes_of(&s));
+        let mut enc = self.ctx.device.create_command_encoder(&Default::default());
+        self.record_leapfrog(&mut enc, 0, false);
+        self.ctx.queue.submit([enc.finish()]);
+        self.ctx.device.poll(wgpu::PollType::wait_indefinitely()).expect("the device answers");
+        self.pending = false;
+    }
+
+    fn boundary_state(&mut self) -> BoundaryState {
+        let n = self.params.n_particles as u64;
+        let enc = self.ctx.device.create_command_encoder(&Default::default());
+        let s = &self.sets[self.cur];
+        let parts = [(&s.pos, 8 * n), (&s.vel, 8 * n), (&s.vpred, 8 * n), (&s.kind, 4 * n), (&s.id, 4 * n)];
+        let d = self.read_back(enc, &parts);
+        let pos: Vec<[f32; 2]> = bytemuck::pod_collect_to_vec(&d[0]);
+        let vel: Vec<[f32; 2]> = bytemuck::pod_collect_to_vec(&d[1]);
+        let vpred: Vec<[f32; 2]> = bytemuck::pod_collect_to_vec(&d[2]);
+        let kind: Vec<u32> = bytemuck::pod_collect_to_vec(&d[3]);
+        let id: Vec<u32> = bytemuck::pod_collect_to_vec(&d[4]);
+        let mut out = BoundaryState {
+            pos: vec![[0.0; 2]; n as usize],
+            vel: vec![[0.0; 2]; n as usize],
+            vpred: vec![[0.0; 2]; n as usize],
+            kind: vec![0; n as usize],
+        };
+        for k in 0..n as usize {
+            let i = id[k] as usize;
+            out.pos[i] = pos[k];
+            out.vel[i] = vel[k];
+            out.vpred[i] = vpred[k];
+            out.kind[i] = kind[k];
+        }
+        out
+    }
+
     fn profile(&self) -> Option<Vec<(String, f64)>> {
         (self.profile_batches > 0).then(|| {
             PASS_NAMES
@@ -665,7 +725,7 @@ impl GpuSolver {
         for i in 0..nb {
             let offset = (i as u64 * STEP_STRIDE) as u32;
             let timed = i + 1 == nb;
-            if self.computed + i as u64 > 0 {
+            if i > 0 || self.pending {
                 self.record_leapfrog(&mut enc, offset, timed);
             }
             self.record_compute(&mut enc, offset, timed);
@@ -682,6 +742,7 @@ impl GpuSolver {
         let d = self.read_back(enc, &parts);
         self.read_profile();
         self.computed += b;
+        self.pending = true;
         let wall: Vec<f32> = bytemuck::pod_collect_to_vec(&d[0]);
         let cols: Vec<u32> = bytemuck::pod_collect_to_vec(&d[1]);
         let energy: Vec<f32> = bytemuck::pod_collect_to_vec(&d[2]);
