@@ -77,7 +77,7 @@ enum Command {
         case: Option<PathBuf>,
         /// Continue the run in RUN_DIR from its checkpoint.bin (same backend and adapter for
         /// bit-identical results).
-        #[arg(long, value_name = "RUN_DIR", conflicts_with_all = ["case", "out", "set", "force"])]
+        #[arg(long, value_name = "RUN_DIR", conflicts_with_all = ["case", "out", "force"])]
         resume: Option<PathBuf>,
         /// Output directory (default: the case's output.directory).
         #[arg(long)]
@@ -320,7 +320,7 @@ fn main() -> ExitCode {
             }
             let result = pool.install(|| match &loaded {
                 Some(l) => run_case(l, &opts),
-                None => sloshsph::run::resume_run(&opts),
+                None => sloshsph::run::resume_run(&opts, &set),
             });
             match result {
                 Ok(s) if s.status == "completed" => {

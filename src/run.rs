@@ -106,16 +106,36 @@ pub fn run_case(loaded: &LoadedCase, opts: &RunOptions) -> Result<Summary, RunEr
     drive(loaded, opts, None)
 }
 
-/// Continues the run in `opts.out_dir` from its `checkpoint.bin`.
-pub fn resume_run(opts: &RunOptions) -> Result<Summary, RunError> {
-    let (header, state) =
+/// Continues the run in `opts.out_dir` from its `checkpoint.bin`. Without `overrides` the
+/// resumed run is bit-identical to an uninterrupted one; overrides of `scheme.*` and `time.end`
+/// change the case from there on (e.g. the clamp or more artificial viscosity after a blow-up).
+/// Anything else would change the particles or the meaning of the kept probe history.
+pub fn resume_run(opts: &RunOptions, overrides: &[String]) -> Result<Summary, RunError> {
+    let (mut header, state) =
         crate::checkpoint::read(&opts.out_dir.join(crate::checkpoint::FILE)).map_err(RunError::OutputDir)?;
-    let loaded = LoadedCase {
+    for o in overrides {
+        let key = o.split('=').next().unwrap_or("").trim();
+        if !(key.starts_with("scheme.") || key == "time.end") {
+            return Err(RunError::OutputDir(format!(
+                "--set {o}: on --resume only scheme.* and time.end may change (the particles and the probe history are kept)"
+            )));
+        }
+    }
+    let mut loaded = LoadedCase {
         case: header.case.clone(),
         file: header.case_file.clone(),
         text: String::new(),
         overrides: header.overrides.clone(),
     };
+    if !overrides.is_empty() {
+        let text = toml::to_string(&header.case).map_err(|e| RunError::OutputDir(format!("checkpoint case: {e}")))?;
+        let name = format!("{} (from the checkpoint)", header.case_file);
+        let changed =
+            crate::case::Case::from_text(&name, &text, overrides).map_err(|e| RunError::OutputDir(e.to_string()))?;
+        loaded.case = changed.case.clone();
+        loaded.overrides.extend(overrides.iter().cloned());
+        header.case = changed.case;
+    }
     drive(&loaded, opts, Some((header, state)))
 }
 
@@ -258,6 +278,13 @@ fn drive(
         if let Some(k) = n.checked_div(ck_every) {
             end = end.min((k + 1) * ck_every);
         }
+        // The state at the start of each batch is kept (on the host), so that a blow-up inside
+        // the batch can leave the last good state behind as the checkpoint.
+        ts.flush()?;
+        wp.flush()?;
+        sim.backend.advance_pending();
+        let last_good =
+            (sim.backend.boundary_state(), checkpoint_header(loaded, n, &window, &pending, &vtk_index, &ts, &wp)?);
         batch.clear();
         let res = sim.compute_batch((end - n) as usize, &mut batch);
         for (i, probes) in batch.iter().enumerate() {
@@ -278,7 +305,15 @@ fn drive(
             }
         }
         if let Err(e) = res {
-            failure = Some(e.to_string());
+            let (state, header) = last_good;
+            crate::checkpoint::write(&opts.out_dir.join(crate::checkpoint::FILE), &header, &state)?;
+            failure = Some(format!(
+                "{e}. The last good state (step {}, t = {:.4} s) is in {}: `sloshsph run --resume {} --set KEY=VALUE` continues from it with a changed case",
+                header.step,
+                sim.time_of(header.step),
+                opts.out_dir.join(crate::checkpoint::FILE).display(),
+                opts.out_dir.display()
+            ));
             break;
         }
         let last = end - 1;
@@ -293,18 +328,7 @@ fn drive(
             wp.flush()?;
             sim.backend.advance_pending();
             let state = sim.backend.boundary_state();
-            let header = crate::checkpoint::Header {
-                version: crate::checkpoint::VERSION,
-                case_file: loaded.file.clone(),
-                overrides: loaded.overrides.clone(),
-                case: case.clone(),
-                step: n,
-                window: window.samples(),
-                pending: serde_json::to_value(pending.iter().collect::<Vec<_>>()).map_err(|e| e.to_string())?,
-                vtk_index: vtk_index.clone(),
-                timeseries_len: ts.bytes_written()?,
-                wall_pressure_len: wp.bytes_written()?,
-            };
+            let header = checkpoint_header(loaded, n, &window, &pending, &vtk_index, &ts, &wp)?;
             crate::checkpoint::write(&opts.out_dir.join(crate::checkpoint::FILE), &header, &state)?;
             if stop {
                 interrupted = true;
@@ -465,4 +489,28 @@ impl Progress {
             bar.finish_and_clear();
         }
     }
+}
+
+/// The checkpoint header of the run at step boundary `step` (the CSV files flushed).
+fn checkpoint_header(
+    loaded: &LoadedCase,
+    step: u64,
+    window: &TimeWindow,
+    pending: &VecDeque<Pending>,
+    vtk_index: &[(f64, String, String)],
+    ts: &CsvOut,
+    wp: &CsvOut,
+) -> Result<crate::checkpoint::Header, String> {
+    Ok(crate::checkpoint::Header {
+        version: crate::checkpoint::VERSION,
+        case_file: loaded.file.clone(),
+        overrides: loaded.overrides.clone(),
+        case: loaded.case.clone(),
+        step,
+        window: window.samples(),
+        pending: serde_json::to_value(pending.iter().collect::<Vec<_>>()).map_err(|e| e.to_string())?,
+        vtk_index: vtk_index.to_vec(),
+        timeseries_len: ts.bytes_written()?,
+        wall_pressure_len: wp.bytes_written()?,
+    })
 }

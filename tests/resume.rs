@@ -117,3 +117,33 @@ fn resume_without_a_checkpoint_is_a_clear_error() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("checkpoint"));
 }
+
+/// A blow-up leaves the last good state (the start of the failing batch) as the checkpoint:
+/// resuming from it unchanged replays the blow-up exactly (same step, same particle); only the
+/// scheme and the end time may change on resume.
+#[test]
+fn blow_up_leaves_the_last_good_state_to_resume_from() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let o = sloshsph()
+        .args(["run", "cases/ono2007-sloshing.toml", "--backend", "cpu", "--quiet", "--out"])
+        .arg(&out)
+        .args(["--set", "scheme.negative_pressure=\"keep\"", "--set", "time.end=3.0"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("step 438") && err.contains("particle 1172") && err.contains("last good state (step 385"),
+        "{err}"
+    );
+    let (header, state) = sloshsph::checkpoint::read(&out.join("checkpoint.bin")).unwrap();
+    assert_eq!(header.step, 385);
+    assert!(state.pos.iter().all(|p| p[0].is_finite() && p[1].is_finite()));
+    let o = sloshsph().args(["run", "--resume"]).arg(&out).args(["--set", "time.dt=1e-4"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let o = sloshsph().args(["run", "--backend", "cpu", "--quiet", "--resume"]).arg(&out).output().unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    let again = String::from_utf8_lossy(&o.stderr);
+    assert!(again.contains("step 438") && again.contains("particle 1172"), "{again}");
+}
