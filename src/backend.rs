@@ -25,11 +25,13 @@ pub struct BoundaryState {
     pub kind: Vec<u32>,
 }
 
-/// A step of a batch that stopped the run: its index in the batch and why.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// A step of a batch that stopped the run: its index in the batch, why, and for a device fault
+/// what the device said.
+#[derive(Clone, Debug, PartialEq)]
 pub struct BatchFailure {
     pub index: usize,
     pub fault: Fault,
+    pub detail: Option<String>,
 }
 
 pub trait Backend {
@@ -41,14 +43,14 @@ pub trait Backend {
     /// that `snapshot` reads its state. On failure `out` holds the steps before it.
     fn compute_steps(&mut self, bodies: &[[f32; 2]], out: &mut Vec<StepProbes>) -> Result<(), BatchFailure>;
 
-    /// The state of the last computed step, by id.
-    fn snapshot(&mut self) -> ParticleSnapshot;
+    /// The state of the last computed step, by id (Err: the device failed).
+    fn snapshot(&mut self) -> Result<ParticleSnapshot, String>;
 
     /// Advances the last computed step if it is not yet: the state then sits at a step boundary.
-    fn advance_pending(&mut self);
+    fn advance_pending(&mut self) -> Result<(), String>;
 
     /// The state at a step boundary (call `advance_pending` first), by id.
-    fn boundary_state(&mut self) -> BoundaryState;
+    fn boundary_state(&mut self) -> Result<BoundaryState, String>;
 
     /// Per-pass seconds per step, when the backend was asked to profile.
     fn profile(&self) -> Option<Vec<(String, f64)>> {
@@ -78,8 +80,8 @@ impl Backend for CpuBackend {
 
     fn compute_steps(&mut self, bodies: &[[f32; 2]], out: &mut Vec<StepProbes>) -> Result<(), BatchFailure> {
         for (index, &body) in bodies.iter().enumerate() {
-            self.advance_pending();
-            self.solver.compute(body).map_err(|fault| BatchFailure { index, fault })?;
+            self.advance_pending().expect("the CPU backend cannot fail to advance");
+            self.solver.compute(body).map_err(|fault| BatchFailure { index, fault, detail: None })?;
             self.pending = true;
             let mut p = StepProbes { wall_pressure: vec![], column_top: vec![], kinetic_energy: 0.0 };
             self.solver.probe(&self.watched, &mut p);
@@ -88,21 +90,22 @@ impl Backend for CpuBackend {
         Ok(())
     }
 
-    fn advance_pending(&mut self) {
+    fn advance_pending(&mut self) -> Result<(), String> {
         if self.pending {
             self.solver.advance();
             self.pending = false;
         }
+        Ok(())
     }
 
-    fn boundary_state(&mut self) -> BoundaryState {
+    fn boundary_state(&mut self) -> Result<BoundaryState, String> {
         let s = &self.solver;
-        BoundaryState {
+        Ok(BoundaryState {
             pos: s.by_id(&s.state.pos),
             vel: s.by_id(&s.state.vel),
             vpred: s.by_id(&s.state.vpred),
             kind: s.by_id(&s.state.kind),
-        }
+        })
     }
 
     fn profile(&self) -> Option<Vec<(String, f64)>> {
@@ -111,15 +114,15 @@ impl Backend for CpuBackend {
         Some(crate::gpu::PASS_NAMES.iter().zip(sum).map(|(n, s)| (n.to_string(), s / steps)).collect())
     }
 
-    fn snapshot(&mut self) -> ParticleSnapshot {
+    fn snapshot(&mut self) -> Result<ParticleSnapshot, String> {
         let s = &self.solver;
         let st = &s.state;
-        ParticleSnapshot {
+        Ok(ParticleSnapshot {
             pos: s.by_id(&st.pos),
             vel: s.by_id(&st.vpred),
             rho: s.by_id(&st.rho),
             p: s.by_id(&st.stress.iter().map(|x| x[3]).collect::<Vec<_>>()),
             kind: s.by_id(&st.kind),
-        }
+        })
     }
 }

@@ -282,9 +282,14 @@ fn drive(
         // the batch can leave the last good state behind as the checkpoint.
         ts.flush()?;
         wp.flush()?;
-        sim.backend.advance_pending();
-        let last_good =
-            (sim.backend.boundary_state(), checkpoint_header(loaded, n, &window, &pending, &vtk_index, &ts, &wp)?);
+        let state = match sim.backend.advance_pending().and_then(|_| sim.backend.boundary_state()) {
+            Ok(s) => s,
+            Err(e) => {
+                failure = Some(device_failure(&sim, n, e));
+                break;
+            }
+        };
+        let last_good = (state, checkpoint_header(loaded, n, &window, &pending, &vtk_index, &ts, &wp)?);
         batch.clear();
         let res = sim.compute_batch((end - n) as usize, &mut batch);
         for (i, probes) in batch.iter().enumerate() {
@@ -326,8 +331,13 @@ fn drive(
         if (ck_every > 0 && n.is_multiple_of(ck_every) && n < steps) || (stop && n < steps) {
             ts.flush()?;
             wp.flush()?;
-            sim.backend.advance_pending();
-            let state = sim.backend.boundary_state();
+            let state = match sim.backend.advance_pending().and_then(|_| sim.backend.boundary_state()) {
+                Ok(s) => s,
+                Err(e) => {
+                    failure = Some(device_failure(&sim, n, e));
+                    break;
+                }
+            };
             let header = checkpoint_header(loaded, n, &window, &pending, &vtk_index, &ts, &wp)?;
             crate::checkpoint::write(&opts.out_dir.join(crate::checkpoint::FILE), &header, &state)?;
             if stop {
@@ -398,7 +408,7 @@ fn write_snapshot(
     step: u64,
     vtk_index: &mut Vec<(f64, String, String)>,
 ) -> Result<(), String> {
-    let s = sim.snapshot();
+    let s = sim.snapshot()?;
     let parts: Vec<SnapshotParticle> = (0..s.pos.len())
         .map(|i| SnapshotParticle {
             id: i as u32,
@@ -513,4 +523,16 @@ fn checkpoint_header(
         timeseries_len: ts.bytes_written()?,
         wall_pressure_len: wp.bytes_written()?,
     })
+}
+
+/// The message of a device that failed between steps (reading the state back).
+fn device_failure(sim: &Simulation, step: u64, detail: String) -> String {
+    crate::simulation::StepError {
+        step,
+        t: sim.time_of(step),
+        fault: crate::cpu::Fault::Device,
+        acoustic_cfl: sim.case.acoustic_cfl(),
+        detail: Some(detail),
+    }
+    .to_string()
 }

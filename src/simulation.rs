@@ -19,11 +19,24 @@ pub struct StepError {
     pub t: f64,
     pub fault: Fault,
     pub acoustic_cfl: f64,
+    /// What the GPU device said, for a device fault.
+    pub detail: Option<String>,
 }
 
 impl fmt::Display for StepError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.fault == Fault::Device {
+            return write!(
+                f,
+                "step {} (t = {:.4} s): the GPU device failed or was lost ({}). The run stopped with what it had recorded; \
+                 rerun with --backend cpu, or continue from the last checkpoint with --resume",
+                self.step,
+                self.t,
+                self.detail.as_deref().unwrap_or("no detail")
+            );
+        }
         let what = match self.fault {
+            Fault::Device => unreachable!("handled above"),
             Fault::OutsideGrid { x, y, .. } if x.is_finite() && y.is_finite() => {
                 format!("left the computational domain at ({x:.4}, {y:.4}) m")
             }
@@ -193,13 +206,19 @@ impl Simulation {
             Err(f) => {
                 let step = self.step + f.index as u64;
                 self.step = step;
-                Err(StepError { step, t: self.time_of(step), fault: f.fault, acoustic_cfl: self.case.acoustic_cfl() })
+                Err(StepError {
+                    step,
+                    t: self.time_of(step),
+                    fault: f.fault,
+                    acoustic_cfl: self.case.acoustic_cfl(),
+                    detail: f.detail,
+                })
             }
         }
     }
 
     /// The state of the last computed step, by id.
-    pub fn snapshot(&mut self) -> ParticleSnapshot {
+    pub fn snapshot(&mut self) -> Result<ParticleSnapshot, String> {
         self.backend.snapshot()
     }
 

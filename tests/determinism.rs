@@ -16,7 +16,7 @@ fn run(threads: usize, steps: u64) -> Outcome {
         let mut probes = vec![];
         sim.compute_batch(steps as usize + 1, &mut probes).unwrap();
         let wall_p = probes.iter().flat_map(|p| p.wall_pressure.iter().copied()).collect();
-        let s = sim.snapshot();
+        let s = sim.snapshot().unwrap();
         (s.pos, s.vel, s.rho, wall_p)
     })
 }

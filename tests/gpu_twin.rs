@@ -154,7 +154,7 @@ fn run_paper(choice: &BackendChoice, steps: usize) -> (Vec<StepProbes>, sloshsph
     let mut sim = Simulation::new(&case, choice).unwrap();
     let mut probes = vec![];
     sim.compute_batch(steps, &mut probes).unwrap();
-    (probes, sim.snapshot())
+    (probes, sim.snapshot().unwrap())
 }
 
 /// The paper case for 500 steps (settling shortened to 0.3 s, so 200 steps shake): particle state
@@ -269,7 +269,7 @@ fn baffled_tank_and_dam_break_gpu_equals_cpu() {
             let mut sim = Simulation::new(&case, choice).unwrap();
             let mut p = vec![];
             sim.compute_batch(100, &mut p).unwrap();
-            (p, sim.snapshot())
+            (p, sim.snapshot().unwrap())
         };
         let (pg, sg) = run(&gpu);
         let (pc, sc) = run(&BackendChoice::Cpu);
@@ -314,4 +314,23 @@ fn both_backends_detect_the_same_blow_up() {
         assert_eq!(ng as u64, ec.step);
         eprintln!("{overrides:?}: {ec}");
     }
+}
+
+/// A lost device (here destroyed on purpose, on a device of its own) gives an error, not a panic.
+#[test]
+fn a_lost_device_is_an_error_not_a_panic() {
+    let ctx = open(Some("vulkan"), false, 64 << 20, false).expect("a Vulkan adapter");
+    let (p, pos, vel, kind, watched) = random_particles(500, 5);
+    let mut gpu = GpuSolver::new(ctx, p, &pos, &vel, &kind, &watched, 4, DEFAULT_WORKGROUP);
+    let mut out = vec![];
+    gpu.compute_steps(&[[0.0, -9.8]], &mut out).unwrap();
+    gpu.device().destroy();
+    let e = gpu.compute_steps(&[[0.0, -9.8], [0.0, -9.8]], &mut out).unwrap_err();
+    assert_eq!(e.fault, sloshsph::cpu::Fault::Device);
+    assert!(e.detail.is_some());
+    assert!(gpu.snapshot().is_err());
+    let msg =
+        sloshsph::simulation::StepError { step: 1, t: 0.001, fault: e.fault, acoustic_cfl: 1.0, detail: e.detail }
+            .to_string();
+    assert!(msg.contains("--backend cpu") && msg.contains("lost"), "{msg}");
 }

@@ -24,7 +24,7 @@ fn hydrostatic_pressure_after_settling() {
     // Mean surface height over all columns.
     let tops: Vec<f64> = last.column_top.iter().map(|&t| t as f64 + 0.5 * case.particles.spacing).collect();
     let mean_level = tops.iter().sum::<f64>() / tops.len() as f64;
-    let s = sim.snapshot();
+    let s = sim.snapshot().unwrap();
     let (mut x, mut y) = (vec![], vec![]);
     for k in 0..s.pos.len() {
         if s.kind[k] == KIND_FLUID {

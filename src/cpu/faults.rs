@@ -14,12 +14,15 @@ pub enum Fault {
     Density { id: usize, ratio: f32 },
     /// A non-finite acceleration.
     NonFinite { id: usize },
+    /// The GPU device reported an error or was lost (the batch's detail says which).
+    Device,
 }
 
 impl Fault {
     pub fn id(&self) -> usize {
         match *self {
             Fault::OutsideGrid { id, .. } | Fault::Density { id, .. } | Fault::NonFinite { id } => id,
+            Fault::Device => 0,
         }
     }
 }

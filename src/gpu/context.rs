@@ -16,6 +16,15 @@ pub struct GpuContext {
     pub info: AdapterInfo,
     /// Whether per-pass timestamps can be recorded.
     pub timestamps: bool,
+    /// The first uncaptured device error or the device-lost reason, if any (never a panic).
+    pub fault: std::sync::Arc<std::sync::Mutex<Option<String>>>,
+}
+
+impl GpuContext {
+    /// The device's first error, if one happened.
+    pub fn fault(&self) -> Option<String> {
+        self.fault.lock().ok().and_then(|g| g.clone())
+    }
 }
 
 fn instance() -> wgpu::Instance {
@@ -130,5 +139,19 @@ pub fn open(
         trace: wgpu::Trace::Off,
     }))
     .map_err(|e| format!("adapter {}: cannot open a device: {e}", info.name))?;
-    Ok(GpuContext { device, queue, info, timestamps })
+    // Errors and a lost device are recorded, not panicked on: the solver turns them into an error
+    // that names --backend cpu.
+    let fault = std::sync::Arc::new(std::sync::Mutex::new(None::<String>));
+    let record = |fault: &std::sync::Arc<std::sync::Mutex<Option<String>>>, m: String| {
+        if let Ok(mut g) = fault.lock()
+            && g.is_none()
+        {
+            *g = Some(m);
+        }
+    };
+    let f1 = fault.clone();
+    device.on_uncaptured_error(std::sync::Arc::new(move |e: wgpu::Error| record(&f1, e.to_string())));
+    let f2 = fault.clone();
+    device.set_device_lost_callback(move |reason, msg| record(&f2, format!("the device was lost ({reason:?}): {msg}")));
+    Ok(GpuContext { device, queue, info, timestamps, fault })
 }

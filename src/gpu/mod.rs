@@ -403,6 +403,11 @@ impl GpuSolver {
         }
     }
 
+    /// The device (tests use it to destroy the device and check that nothing panics).
+    pub fn device(&self) -> &wgpu::Device {
+        &self.ctx.device
+    }
+
     pub fn batch_capacity(&self) -> usize {
         self.batch_cap
     }
@@ -507,7 +512,28 @@ impl GpuSolver {
     }
 
     /// Copies `bytes` of each source into the staging buffer and reads them back.
-    fn read_back(&self, mut enc: wgpu::CommandEncoder, parts: &[(&wgpu::Buffer, u64)]) -> Vec<Vec<u8>> {
+    /// Maps `buffer`, waits and checks the device: an error or a lost device is an Err.
+    fn map_and_wait(&self, buffer: &wgpu::Buffer) -> Result<(), String> {
+        let status = std::sync::Arc::new(std::sync::Mutex::new(None::<Result<(), String>>));
+        let s2 = status.clone();
+        buffer.slice(..).map_async(wgpu::MapMode::Read, move |r| {
+            if let Ok(mut g) = s2.lock() {
+                *g = Some(r.map_err(|e| e.to_string()));
+            }
+        });
+        let polled = self.ctx.device.poll(wgpu::PollType::wait_indefinitely());
+        if let Some(f) = self.ctx.fault() {
+            return Err(f);
+        }
+        polled.map_err(|e| format!("waiting for the device failed: {e}"))?;
+        match status.lock().ok().and_then(|g| g.clone()) {
+            Some(Ok(())) => Ok(()),
+            Some(Err(e)) => Err(format!("reading results back failed: {e}")),
+            None => Err("the device did not finish the read-back".into()),
+        }
+    }
+
+    fn read_back(&self, mut enc: wgpu::CommandEncoder, parts: &[(&wgpu::Buffer, u64)]) -> Result<Vec<Vec<u8>>, String> {
         let mut off = 0;
         let mut spans = vec![];
         for (buf, bytes) in parts {
@@ -521,23 +547,24 @@ impl GpuSolver {
             enc.copy_buffer_to_buffer(resolve, 0, read, 0, 8 * k as u64);
         }
         self.ctx.queue.submit([enc.finish()]);
+        self.map_and_wait(&self.staging)?;
         let slice = self.staging.slice(..);
-        slice.map_async(wgpu::MapMode::Read, |r| r.expect("staging buffer maps"));
-        self.ctx.device.poll(wgpu::PollType::wait_indefinitely()).expect("the device answers");
-        let data = slice.get_mapped_range().expect("staging buffer is mapped");
+        let data = slice.get_mapped_range().map_err(|e| e.to_string())?;
         let out = spans.iter().map(|&(o, b)| data[o as usize..(o + b) as usize].to_vec()).collect();
         drop(data);
         self.staging.unmap();
-        out
+        Ok(out)
     }
 
     fn read_profile(&mut self) {
         let Some((_, _, read)) = &self.timestamps else { return };
+        if self.map_and_wait(read).is_err() {
+            return;
+        }
         let slice = read.slice(..);
-        slice.map_async(wgpu::MapMode::Read, |r| r.expect("profile buffer maps"));
-        self.ctx.device.poll(wgpu::PollType::wait_indefinitely()).expect("the device answers");
-        let ticks: Vec<u64> =
-            bytemuck::pod_collect_to_vec(&slice.get_mapped_range().expect("profile buffer is mapped"));
+        let Ok(view) = slice.get_mapped_range() else { return };
+        let ticks: Vec<u64> = bytemuck::pod_collect_to_vec(&view);
+        drop(view);
         read.unmap();
         let period = self.ctx.queue.get_timestamp_period() as f64 * 1e-9;
         for k in 0..PASS_NAMES.len() {
@@ -559,7 +586,7 @@ impl Backend for GpuSolver {
         Ok(())
     }
 
-    fn snapshot(&mut self) -> ParticleSnapshot {
+    fn snapshot(&mut self) -> Result<ParticleSnapshot, String> {
         let n = self.params.n_particles as u64;
         let enc = self.ctx.device.create_command_encoder(&Default::default());
         let s = &self.sets[self.cur];
@@ -571,7 +598,7 @@ impl Backend for GpuSolver {
             (&s.kind, 4 * n),
             (&s.id, 4 * n),
         ];
-        let d = self.read_back(enc, &parts);
+        let d = self.read_back(enc, &parts)?;
         let pos: Vec<[f32; 2]> = bytemuck::pod_collect_to_vec(&d[0]);
         let vel: Vec<[f32; 2]> = bytemuck::pod_collect_to_vec(&d[1]);
         let rho: Vec<f32> = bytemuck::pod_collect_to_vec(&d[2]);
@@ -593,28 +620,33 @@ impl Backend for GpuSolver {
             snap.p[i] = stress[k][3];
             snap.kind[i] = kind[k];
         }
-        snap
+        Ok(snap)
     }
 
-    fn advance_pending(&mut self) {
+    fn advance_pending(&mut self) -> Result<(), String> {
         if !self.pending {
-            return;
+            return Ok(());
         }
         let s = StepUniform { body_x: 0.0, body_y: 0.0, first_step: (self.computed == 1) as u32, slot: 0 };
         self.ctx.queue.write_buffer(&self.steps_uniform, 0, bytemuck::bytes_of(&s));
         let mut enc = self.ctx.device.create_command_encoder(&Default::default());
         self.record_leapfrog(&mut enc, 0, false);
         self.ctx.queue.submit([enc.finish()]);
-        self.ctx.device.poll(wgpu::PollType::wait_indefinitely()).expect("the device answers");
+        let polled = self.ctx.device.poll(wgpu::PollType::wait_indefinitely());
+        if let Some(f) = self.ctx.fault() {
+            return Err(f);
+        }
+        polled.map_err(|e| format!("waiting for the device failed: {e}"))?;
         self.pending = false;
+        Ok(())
     }
 
-    fn boundary_state(&mut self) -> BoundaryState {
+    fn boundary_state(&mut self) -> Result<BoundaryState, String> {
         let n = self.params.n_particles as u64;
         let enc = self.ctx.device.create_command_encoder(&Default::default());
         let s = &self.sets[self.cur];
         let parts = [(&s.pos, 8 * n), (&s.vel, 8 * n), (&s.vpred, 8 * n), (&s.kind, 4 * n), (&s.id, 4 * n)];
-        let d = self.read_back(enc, &parts);
+        let d = self.read_back(enc, &parts)?;
         let pos: Vec<[f32; 2]> = bytemuck::pod_collect_to_vec(&d[0]);
         let vel: Vec<[f32; 2]> = bytemuck::pod_collect_to_vec(&d[1]);
         let vpred: Vec<[f32; 2]> = bytemuck::pod_collect_to_vec(&d[2]);
@@ -633,7 +665,7 @@ impl Backend for GpuSolver {
             out.vpred[i] = vpred[k];
             out.kind[i] = kind[k];
         }
-        out
+        Ok(out)
     }
 
     fn profile(&self) -> Option<Vec<(String, f64)>> {
@@ -679,7 +711,7 @@ impl GpuSolver {
             let b = p.1.div_ceil(8) * 8;
             if size + b > self.staging.size() {
                 let enc = self.ctx.device.create_command_encoder(&Default::default());
-                d.extend(self.read_back(enc, &group));
+                d.extend(self.read_back(enc, &group).expect("the device answers"));
                 group.clear();
                 size = 0;
             }
@@ -687,7 +719,7 @@ impl GpuSolver {
             size += b;
         }
         let enc = self.ctx.device.create_command_encoder(&Default::default());
-        d.extend(self.read_back(enc, &group));
+        d.extend(self.read_back(enc, &group).expect("the device answers"));
         let v2 = |b: &Vec<u8>| bytemuck::pod_collect_to_vec::<u8, [f32; 2]>(b);
         let u = |b: &Vec<u8>| bytemuck::pod_collect_to_vec::<u8, u32>(b);
         let f = |b: &Vec<u8>| bytemuck::pod_collect_to_vec::<u8, f32>(b);
@@ -739,7 +771,11 @@ impl GpuSolver {
             (&self.energy, 4 * (REDUCE as u64 + b)),
             (&self.error, 4 * FAULTS * b),
         ];
-        let d = self.read_back(enc, &parts);
+        let d = self.read_back(enc, &parts).map_err(|detail| BatchFailure {
+            index: 0,
+            fault: Fault::Device,
+            detail: Some(detail),
+        })?;
         self.read_profile();
         self.computed += b;
         self.pending = true;
@@ -760,7 +796,7 @@ impl GpuSolver {
                 None
             };
             if let Some(fault) = fault {
-                return Err(BatchFailure { index: i, fault });
+                return Err(BatchFailure { index: i, fault, detail: None });
             }
             out.push(StepProbes {
                 wall_pressure: wall[i * nw as usize..(i + 1) * nw as usize].to_vec(),
