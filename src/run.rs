@@ -280,16 +280,14 @@ fn drive(
         }
         // The state at the start of each batch is kept (on the host), so that a blow-up inside
         // the batch can leave the last good state behind as the checkpoint.
-        ts.flush()?;
-        wp.flush()?;
-        let state = match sim.backend.advance_pending().and_then(|_| sim.backend.boundary_state()) {
+        let state = match boundary_state(&mut sim, n) {
             Ok(s) => s,
-            Err(e) => {
-                failure = Some(device_failure(&sim, n, e));
+            Err(m) => {
+                failure = Some(m);
                 break;
             }
         };
-        let last_good = (state, checkpoint_header(loaded, n, &window, &pending, &vtk_index, &ts, &wp)?);
+        let last_good = (state, checkpoint_header(loaded, n, &window, &pending, &vtk_index, &mut ts, &mut wp)?);
         batch.clear();
         let res = sim.compute_batch((end - n) as usize, &mut batch);
         for (i, probes) in batch.iter().enumerate() {
@@ -329,16 +327,14 @@ fn drive(
         progress.update(n, sim.time_of(n), &started, &mut last_report);
         let stop = STOP.load(std::sync::atomic::Ordering::SeqCst);
         if (ck_every > 0 && n.is_multiple_of(ck_every) && n < steps) || (stop && n < steps) {
-            ts.flush()?;
-            wp.flush()?;
-            let state = match sim.backend.advance_pending().and_then(|_| sim.backend.boundary_state()) {
+            let state = match boundary_state(&mut sim, n) {
                 Ok(s) => s,
-                Err(e) => {
-                    failure = Some(device_failure(&sim, n, e));
+                Err(m) => {
+                    failure = Some(m);
                     break;
                 }
             };
-            let header = checkpoint_header(loaded, n, &window, &pending, &vtk_index, &ts, &wp)?;
+            let header = checkpoint_header(loaded, n, &window, &pending, &vtk_index, &mut ts, &mut wp)?;
             crate::checkpoint::write(&opts.out_dir.join(crate::checkpoint::FILE), &header, &state)?;
             if stop {
                 interrupted = true;
@@ -501,16 +497,19 @@ impl Progress {
     }
 }
 
-/// The checkpoint header of the run at step boundary `step` (the CSV files flushed).
+/// The checkpoint header of the run at step boundary `step`; flushes the CSV files so that their
+/// recorded lengths hold every row written so far.
 fn checkpoint_header(
     loaded: &LoadedCase,
     step: u64,
     window: &TimeWindow,
     pending: &VecDeque<Pending>,
     vtk_index: &[(f64, String, String)],
-    ts: &CsvOut,
-    wp: &CsvOut,
+    ts: &mut CsvOut,
+    wp: &mut CsvOut,
 ) -> Result<crate::checkpoint::Header, String> {
+    ts.flush()?;
+    wp.flush()?;
     Ok(crate::checkpoint::Header {
         version: crate::checkpoint::VERSION,
         case_file: loaded.file.clone(),
@@ -523,6 +522,12 @@ fn checkpoint_header(
         timeseries_len: ts.bytes_written()?,
         wall_pressure_len: wp.bytes_written()?,
     })
+}
+
+/// Advances the pending step and reads the state at that boundary; a device failure comes back
+/// as the run's failure message.
+fn boundary_state(sim: &mut Simulation, step: u64) -> Result<crate::backend::BoundaryState, String> {
+    sim.backend.advance_pending().and_then(|_| sim.backend.boundary_state()).map_err(|e| device_failure(sim, step, e))
 }
 
 /// The message of a device that failed between steps (reading the state back).
