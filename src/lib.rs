@@ -12,6 +12,7 @@ pub mod case;
 pub mod check;
 pub mod checkpoint;
 pub mod cpu;
+pub mod design;
 pub mod excitation;
 pub mod gpu;
 pub mod kernel;

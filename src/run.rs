@@ -38,6 +38,9 @@ pub struct Summary {
     pub message: Option<String>,
     /// Seconds per step of each GPU pass (`--profile`), from timestamp queries.
     pub profile: Option<Vec<(String, f64)>>,
+    /// Peak wave heights, wall loads, base shear and overturning moments, with the two-mass model
+    /// and linear theory beside them (`crate::design`; docs/outputs.md).
+    pub design: Option<crate::design::Design>,
 }
 
 #[derive(Serialize)]
@@ -377,6 +380,7 @@ fn drive(
         },
         message: failure,
         profile: sim.backend.profile(),
+        design: crate::design::for_run(&opts.out_dir, case).map_err(|e| say(format!("no design quantities: {e}"))).ok(),
     };
     output::write_json(&opts.out_dir.join("summary.json"), &summary)?;
     if let Some(prof) = &summary.profile {

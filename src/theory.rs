@@ -18,6 +18,7 @@
 //!   the still surface.
 
 pub mod linear;
+pub mod two_mass;
 
 /// Which side wall.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
