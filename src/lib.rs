@@ -26,5 +26,6 @@ pub mod run;
 pub mod setup;
 pub mod simulation;
 pub mod study;
+pub mod sweep;
 pub mod theory;
 pub mod vtk;

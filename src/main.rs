@@ -129,6 +129,9 @@ enum Command {
     },
     /// Write RUN_DIR/report/: the paper's figures and a table of numbers from a finished run.
     Report { run_dir: PathBuf },
+    /// Sweeps: `sweep SWEEP.toml` runs every point (locally or as a Slurm job array);
+    /// `sweep run-one`, `sweep status`, `sweep collect` (docs/sweeps.md).
+    Sweep(sloshsph::sweep::cli::SweepArgs),
     /// Particle-steps per second of each backend on the paper's tank refined by factors k.
     Bench {
         /// The case to refine.
@@ -177,6 +180,7 @@ fn main() -> ExitCode {
     }
     let cli = Cli::parse();
     match cli.command {
+        Command::Sweep(args) => sloshsph::sweep::cli::main(args),
         Command::Check { case, set, gpu, adapter } => {
             let loaded = match load_case(&case, &set) {
                 Ok(l) => l,

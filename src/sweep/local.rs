@@ -1,0 +1,196 @@
+//! Local execution: up to `jobs` points at once, each a `sloshsph sweep run-one` child with
+//! cores/jobs threads, its output in `SWEEP_DIR/logs/NNN-label.log`. Completed and failed points
+//! are skipped, interrupted ones resumed from their checkpoints. Ctrl-C or SIGTERM stops starting
+//! points and passes SIGTERM on to the running ones, which write checkpoints and stop; running
+//! the sweep again continues from there.
+
+use super::manifest::{Manifest, State};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+/// Set by Ctrl-C / SIGTERM in the sweep process.
+static STOP: AtomicBool = AtomicBool::new(false);
+/// Process ids of the running children, for passing a SIGTERM on.
+static CHILDREN: Mutex<Vec<u32>> = Mutex::new(Vec::new());
+
+/// What the local sweep did.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Tally {
+    pub total: usize,
+    /// Already completed before this execution.
+    pub skipped: usize,
+    pub completed: usize,
+    pub failed: usize,
+    pub interrupted: usize,
+}
+
+pub struct LocalOptions {
+    pub jobs: usize,
+    /// Threads per run; None: cores / jobs (at least 1).
+    pub threads: Option<usize>,
+    /// `--backend` passed to each point.
+    pub backend: String,
+    /// The sloshsph executable the children run.
+    pub exe: PathBuf,
+}
+
+/// Runs every point that is not done; returns the tally.
+pub fn run(dir: &Path, m: &Manifest, opts: &LocalOptions) -> Result<Tally, String> {
+    install_handler();
+    let states = super::states(dir, m);
+    let mut tally = Tally { total: m.points.len(), ..Tally::default() };
+    let mut todo: Vec<usize> = Vec::new();
+    for (i, s) in states.iter().enumerate() {
+        match s {
+            State::Completed => tally.skipped += 1,
+            State::Failed(_) => tally.failed += 1,
+            _ => todo.push(i),
+        }
+    }
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let jobs = opts.jobs.max(1).min(todo.len().max(1));
+    let threads = opts.threads.unwrap_or((cores / jobs).max(1));
+    eprintln!(
+        "sweep {}: {} points, {} completed before, {} failed before, {} to run: {jobs} at a time with {threads} thread(s) each ({cores} cores)",
+        m.name,
+        m.points.len(),
+        tally.skipped,
+        tally.failed,
+        todo.len()
+    );
+    let started = Instant::now();
+    let mut queue = todo.into_iter();
+    let mut running: Vec<(usize, Child)> = Vec::new();
+    loop {
+        while running.len() < jobs && !STOP.load(Ordering::SeqCst) {
+            let Some(i) = queue.next() else { break };
+            let child = spawn(dir, m, i, threads, opts)?;
+            CHILDREN.lock().unwrap_or_else(|e| e.into_inner()).push(child.id());
+            running.push((i, child));
+        }
+        if running.is_empty() {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+        let mut k = 0;
+        while k < running.len() {
+            // The list stays locked from reaping to removal, so a SIGTERM is never sent to a
+            // reaped (and possibly reused) process id.
+            let status = {
+                let mut pids = CHILDREN.lock().unwrap_or_else(|e| e.into_inner());
+                let st = running[k].1.try_wait().map_err(|e| format!("waiting for a run: {e}"))?;
+                let id = running[k].1.id();
+                if st.is_some() {
+                    pids.retain(|&p| p != id);
+                }
+                st
+            };
+            let Some(status) = status else {
+                k += 1;
+                continue;
+            };
+            let (i, _child) = running.swap_remove(k);
+            // The run directory says how the point ended; the exit status only adds to it (a
+            // process can die at exit, e.g. in a graphics driver's teardown, after its run
+            // completed and wrote everything).
+            let log = log_path(dir, m, i);
+            let what = match (super::manifest::state(&m.run_dir(dir, i)), status.success()) {
+                (State::Completed, true) => "completed".to_string(),
+                (State::Completed, false) => {
+                    format!("completed (the process then exited with {status}; see {})", log.display())
+                }
+                (State::Resumable, _) if status.code() == Some(130) => "interrupted (checkpoint written)".to_string(),
+                (State::Failed(why), _) => format!("FAILED: {why}"),
+                (_, _) => format!("FAILED ({status}; see {})", log.display()),
+            };
+            if what.starts_with("completed") {
+                tally.completed += 1;
+            } else if what.starts_with("interrupted") {
+                tally.interrupted += 1;
+            } else {
+                tally.failed += 1;
+            }
+            progress(m, &tally, running.len(), &started, i, &what);
+        }
+    }
+    if STOP.load(Ordering::SeqCst) {
+        tally.interrupted += queue.count();
+    }
+    Ok(tally)
+}
+
+fn log_path(dir: &Path, m: &Manifest, i: usize) -> PathBuf {
+    dir.join("logs").join(format!("{i:03}-{}.log", m.points[i].label))
+}
+
+fn spawn(dir: &Path, m: &Manifest, i: usize, threads: usize, opts: &LocalOptions) -> Result<Child, String> {
+    let log_file = log_path(dir, m, i);
+    let log = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&log_file)
+        .map_err(|e| format!("cannot open {}: {e}", log_file.display()))?;
+    let err = log.try_clone().map_err(|e| format!("{}: {e}", log_file.display()))?;
+    Command::new(&opts.exe)
+        .args(["sweep", "run-one"])
+        .arg(dir)
+        .args(["--index", &i.to_string(), "--threads", &threads.to_string(), "--backend", &opts.backend])
+        .stdin(Stdio::null())
+        .stdout(log)
+        .stderr(err)
+        .spawn()
+        .map_err(|e| format!("cannot start {}: {e}", opts.exe.display()))
+}
+
+/// One line per finished point: counts, elapsed time and an estimate of the time left.
+fn progress(m: &Manifest, t: &Tally, running: usize, started: &Instant, i: usize, what: &str) {
+    let done_now = t.completed + t.failed + t.interrupted;
+    let finished = t.skipped + t.completed + t.failed;
+    let elapsed = started.elapsed().as_secs_f64();
+    let left = t.total.saturating_sub(finished + t.interrupted);
+    let eta = if t.completed > 0 && !STOP.load(Ordering::SeqCst) {
+        format!(", about {:.0} s left", elapsed / done_now as f64 * left as f64)
+    } else {
+        String::new()
+    };
+    eprintln!(
+        "[{finished}/{}] point {i:03} ({}) {what} — {} completed, {} failed, {running} running, {:.1} s elapsed{eta}",
+        t.total,
+        m.points[i].label,
+        t.skipped + t.completed,
+        t.failed,
+        elapsed
+    );
+}
+
+/// Ctrl-C / SIGTERM: stop starting points and pass SIGTERM on to the running ones.
+fn install_handler() {
+    let res = ctrlc::set_handler(|| {
+        STOP.store(true, Ordering::SeqCst);
+        for &pid in CHILDREN.lock().unwrap_or_else(|e| e.into_inner()).iter() {
+            terminate(pid);
+        }
+    });
+    if let Err(e) = res {
+        eprintln!("warning: cannot catch Ctrl-C / SIGTERM ({e}): an interrupted sweep will not checkpoint its runs");
+    }
+}
+
+#[cfg(unix)]
+fn terminate(pid: u32) {
+    // SAFETY: kill(2) on a child this process started and has not reaped (see `run`).
+    unsafe {
+        libc::kill(pid as libc::pid_t, libc::SIGTERM);
+    }
+}
+
+#[cfg(not(unix))]
+fn terminate(_pid: u32) {}
+
+/// Whether the sweep was interrupted.
+pub fn stopped() -> bool {
+    STOP.load(Ordering::SeqCst)
+}

@@ -1,0 +1,185 @@
+//! `SWEEP_DIR/sweep.json`: the expanded points, their overrides and the hashes of the sweep file
+//! and the base case. A sweep directory belongs to one sweep: preparing it again from a different
+//! sweep file (or a changed case, or a different expansion) is refused.
+
+use super::spec::{Point, Sweep};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+pub const FILE: &str = "sweep.json";
+pub const VERSION: u32 = 1;
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct Manifest {
+    pub version: u32,
+    pub name: String,
+    pub sweep_file: String,
+    /// FNV-1a 64 of the sweep file's bytes, hex.
+    pub sweep_hash: String,
+    pub case_file: String,
+    pub case_hash: String,
+    /// The sweep's `set`, applied to every point before its own overrides.
+    pub set: Vec<String>,
+    pub combine: super::spec::Combine,
+    pub points: Vec<Point>,
+}
+
+/// What a point's run directory says about it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum State {
+    /// Not started (no run directory, or an empty one).
+    Pending,
+    /// Files exist but no summary and no checkpoint: running now, or killed before it wrote one.
+    Started,
+    /// A checkpoint to resume from (interrupted, or killed after a periodic checkpoint).
+    Resumable,
+    Completed,
+    /// The run failed (summary.json says why); rerunning would fail the same way.
+    Failed(String),
+}
+
+impl State {
+    pub fn name(&self) -> &'static str {
+        match self {
+            State::Pending => "pending",
+            State::Started => "started",
+            State::Resumable => "interrupted",
+            State::Completed => "completed",
+            State::Failed(_) => "failed",
+        }
+    }
+
+    /// Whether a (re)run has work to do.
+    pub fn needs_run(&self) -> bool {
+        matches!(self, State::Pending | State::Started | State::Resumable)
+    }
+}
+
+/// FNV-1a, 64 bits: a fingerprint of the inputs, not a security hash.
+pub fn fnv1a(bytes: &[u8]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        h ^= *b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
+impl Manifest {
+    pub fn from_sweep(sweep: &Sweep, points: Vec<Point>) -> Result<Manifest, String> {
+        let case =
+            std::fs::read(&sweep.case_file).map_err(|e| format!("cannot read {}: {e}", sweep.case_file.display()))?;
+        Ok(Manifest {
+            version: VERSION,
+            name: sweep.spec.name.clone(),
+            sweep_file: sweep.file.display().to_string(),
+            sweep_hash: fnv1a(sweep.text.as_bytes()),
+            case_file: sweep.case_file.display().to_string(),
+            case_hash: fnv1a(&case),
+            set: sweep.spec.set.clone(),
+            combine: sweep.spec.combine,
+            points,
+        })
+    }
+
+    pub fn read(dir: &Path) -> Result<Manifest, String> {
+        let path = dir.join(FILE);
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| format!("cannot read {}: {e} (is {} a sweep directory?)", path.display(), dir.display()))?;
+        let m: Manifest = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        if m.version != VERSION {
+            return Err(format!("{}: version {} (this build reads {VERSION})", path.display(), m.version));
+        }
+        Ok(m)
+    }
+
+    /// Writes the manifest into a new sweep directory, or checks that the one there is the same.
+    pub fn prepare(&self, dir: &Path) -> Result<(), String> {
+        let path = dir.join(FILE);
+        if path.exists() {
+            let old = Manifest::read(dir)?;
+            if old.sweep_hash != self.sweep_hash {
+                return Err(format!(
+                    "{} was prepared from another sweep file ({}, hash {}; {} has hash {}): give this sweep another --out",
+                    dir.display(),
+                    old.sweep_file,
+                    old.sweep_hash,
+                    self.sweep_file,
+                    self.sweep_hash
+                ));
+            }
+            if old.case_hash != self.case_hash {
+                return Err(format!(
+                    "the base case {} changed since {} was prepared (hash {} then, {} now): its finished runs would not match; give this sweep another --out",
+                    self.case_file,
+                    dir.display(),
+                    old.case_hash,
+                    self.case_hash
+                ));
+            }
+            if old != *self {
+                return Err(format!(
+                    "{} holds a different expansion of this sweep file (moved files?): give this sweep another --out",
+                    dir.display()
+                ));
+            }
+            return Ok(());
+        }
+        if dir.exists()
+            && std::fs::read_dir(dir).map_err(|e| format!("cannot read {}: {e}", dir.display()))?.next().is_some()
+        {
+            return Err(format!(
+                "{} is not empty and holds no {FILE}: choose another --out (nothing there was changed)",
+                dir.display()
+            ));
+        }
+        std::fs::create_dir_all(dir.join("runs"))
+            .and_then(|_| std::fs::create_dir_all(dir.join("logs")))
+            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        let text = serde_json::to_string_pretty(self).map_err(|e| e.to_string())? + "\n";
+        let tmp = path.with_extension("json.tmp");
+        std::fs::write(&tmp, text)
+            .and_then(|_| std::fs::rename(&tmp, &path))
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))
+    }
+
+    pub fn run_dir(&self, dir: &Path, index: usize) -> PathBuf {
+        dir.join(&self.points[index].dir)
+    }
+
+    /// The overrides of point `index`: the sweep's `set`, then the point's own.
+    pub fn overrides(&self, index: usize) -> Vec<String> {
+        self.set.iter().chain(&self.points[index].overrides).cloned().collect()
+    }
+}
+
+/// The state of a run directory.
+pub fn state(run_dir: &Path) -> State {
+    let summary = run_dir.join("summary.json");
+    if let Ok(text) = std::fs::read_to_string(&summary)
+        && let Ok(v) = serde_json::from_str::<serde_json::Value>(&text)
+    {
+        match v["status"].as_str() {
+            Some("completed") => return State::Completed,
+            Some("failed") => return State::Failed(v["message"].as_str().unwrap_or("").to_string()),
+            _ => {}
+        }
+    }
+    if run_dir.join(crate::checkpoint::FILE).exists() {
+        return State::Resumable;
+    }
+    let non_empty = std::fs::read_dir(run_dir).is_ok_and(|mut it| it.next().is_some());
+    if non_empty { State::Started } else { State::Pending }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fnv1a_of_known_strings() {
+        // Reference values of FNV-1a 64.
+        assert_eq!(fnv1a(b""), "cbf29ce484222325");
+        assert_eq!(fnv1a(b"a"), "af63dc4c8601ec8c");
+    }
+}
