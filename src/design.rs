@@ -89,6 +89,10 @@ struct Sample {
     moments: Option<(f64, f64)>,
 }
 
+fn sample(t: f64, eta: (f64, f64), force: (f64, f64), moments: Option<(f64, f64)>) -> Sample {
+    Sample { t, eta_left: eta.0, eta_right: eta.1, force_left: force.0, force_right: force.1, moments }
+}
+
 #[derive(Deserialize)]
 struct SeriesRow {
     step: u64,
@@ -118,7 +122,7 @@ pub fn excitation_start(case: &Case) -> f64 {
 
 /// The design quantities of the run in `dir` (its timeseries.csv and wall_pressure.csv).
 pub fn for_run(dir: &Path, case: &Case) -> Result<Design, String> {
-    let rows: Vec<SeriesRow> = read_csv(&dir.join("timeseries.csv"))?;
+    let rows: Vec<SeriesRow> = crate::report::read_csv(&dir.join("timeseries.csv"))?;
     let last = rows.last().ok_or_else(|| format!("{}/timeseries.csv has no rows", dir.display()))?;
     let moments = wall_moments(&dir.join("wall_pressure.csv"), case)?;
     let from_t = excitation_start(case);
@@ -186,13 +190,9 @@ pub fn models(case: &Case, steps: u64) -> Result<(Quantities, Quantities), Strin
         .response(&a, dt)
         .iter()
         .enumerate()
-        .map(|(k, s)| Sample {
-            t: k as f64 * dt,
-            eta_left: s.eta_left,
-            eta_right: s.eta_right,
-            force_left: s.force_left,
-            force_right: s.force_right,
-            moments: Some((s.moment_walls, s.moment_with_floor)),
+        .map(|(k, s)| {
+            let moments = Some((s.moment_walls, s.moment_with_floor));
+            sample(k as f64 * dt, (s.eta_left, s.eta_right), (s.force_left, s.force_right), moments)
         })
         .collect();
     let tank = LinearTank {
@@ -206,14 +206,7 @@ pub fn models(case: &Case, steps: u64) -> Result<(Quantities, Quantities), Strin
         .response(&a, dt)
         .iter()
         .enumerate()
-        .map(|(k, s)| Sample {
-            t: k as f64 * dt,
-            eta_left: s.eta_left,
-            eta_right: s.eta_right,
-            force_left: s.force_left,
-            force_right: s.force_right,
-            moments: None,
-        })
+        .map(|(k, s)| sample(k as f64 * dt, (s.eta_left, s.eta_right), (s.force_left, s.force_right), None))
         .collect();
     let none = || format!("the run ends before the excitation starts at {from_t} s");
     Ok((peaks(&two, from_t, &still).ok_or_else(none)?, peaks(&lin, from_t, &still).ok_or_else(none)?))
@@ -228,7 +221,7 @@ pub const FOOT_PROBES: usize = 3;
 /// M_w = dx Σ y (p_right − p_left) and the floor's (p_right,foot − p_left,foot) l²/3, the moment of
 /// a floor pressure linear between the pressures at the foot of the two walls.
 fn wall_moments(path: &Path, case: &Case) -> Result<BTreeMap<u64, (f64, f64)>, String> {
-    let rows: Vec<PressureRow> = read_csv(path)?;
+    let rows: Vec<PressureRow> = crate::report::read_csv(path)?;
     let dx = case.particles.spacing;
     let l = 0.5 * case.tank.width;
     // step → (Σ y p right − Σ y p left, (y, p) of the left wall's probes, of the right wall's)
@@ -288,14 +281,6 @@ fn peaks(samples: &[Sample], from_t: f64, settled: &Settled) -> Option<Quantitie
         moment_walls: moment(0),
         moment_with_floor: moment(1),
     })
-}
-
-fn read_csv<T: serde::de::DeserializeOwned>(path: &Path) -> Result<Vec<T>, String> {
-    let mut r = csv::Reader::from_path(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    r.deserialize()
-        .enumerate()
-        .map(|(i, row)| row.map_err(|e| format!("{}: row {}: {e}", path.display(), i + 2)))
-        .collect()
 }
 
 #[cfg(test)]

@@ -66,7 +66,8 @@ pub enum SnapKind {
     Wall,
 }
 
-fn read_csv<T: serde::de::DeserializeOwned>(path: &Path) -> Result<Vec<T>, String> {
+/// Rows of a CSV file with a header; errors name the file and row.
+pub(crate) fn read_csv<T: serde::de::DeserializeOwned>(path: &Path) -> Result<Vec<T>, String> {
     let mut r = csv::Reader::from_path(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     r.deserialize()
         .enumerate()

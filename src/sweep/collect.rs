@@ -20,6 +20,10 @@ struct Row {
     design: Option<Design>,
 }
 
+fn series(label: impl Into<String>, points: Vec<(f64, f64)>, color: plotters::style::RGBColor, style: Style) -> Series {
+    Series { label: label.into(), points, color, style }
+}
+
 /// Model curves are drawn at this many times the sweep's frequencies.
 const CURVE_REFINE: usize = 10;
 
@@ -205,45 +209,15 @@ fn frequency_figure(path: &Path, m: &Manifest, group: &str, rows: &[&Row]) -> Re
     let mut panels = empty_panels();
     let pick = |v: &[(f64, [f64; 5])], i: usize| v.iter().map(|(x, q)| (*x, q[i])).collect::<Vec<_>>();
     for (i, p) in panels.iter_mut().enumerate().take(3) {
-        p.series.push(Series {
-            label: "linear potential flow".into(),
-            points: pick(&lin, i),
-            color: GREEN,
-            style: Style::Line,
-        });
-        p.series.push(Series {
-            label: "two-mass model (ζ = 0.5 %)".into(),
-            points: pick(&two, i),
-            color: RED,
-            style: Style::Line,
-        });
-        p.series.push(Series { label: "SPH".into(), points: pick(&sph, i), color: BLUE, style: Style::Points });
+        p.series.push(series("linear potential flow", pick(&lin, i), GREEN, Style::Line));
+        p.series.push(series("two-mass model (ζ = 0.5 %)", pick(&two, i), RED, Style::Line));
+        p.series.push(series("SPH", pick(&sph, i), BLUE, Style::Points));
     }
     let p = &mut panels[3];
-    p.series.push(Series {
-        label: "two-mass, with floor".into(),
-        points: pick(&two, 4),
-        color: RED,
-        style: Style::Line,
-    });
-    p.series.push(Series {
-        label: "two-mass, walls only".into(),
-        points: pick(&two, 3),
-        color: RED,
-        style: Style::Dashed,
-    });
-    p.series.push(Series {
-        label: "SPH, with floor (linear floor pressure)".into(),
-        points: pick(&sph, 4),
-        color: BLUE,
-        style: Style::Points,
-    });
-    p.series.push(Series {
-        label: "SPH, walls only".into(),
-        points: pick(&sph, 3),
-        color: GREY,
-        style: Style::Squares,
-    });
+    p.series.push(series("two-mass, with floor", pick(&two, 4), RED, Style::Line));
+    p.series.push(series("two-mass, walls only", pick(&two, 3), RED, Style::Dashed));
+    p.series.push(series("SPH, with floor (linear floor pressure)", pick(&sph, 4), BLUE, Style::Points));
+    p.series.push(series("SPH, walls only", pick(&sph, 3), GREY, Style::Squares));
     let shaking = base.time.end - crate::design::excitation_start(&base);
     let mut title = format!("{}: frequency response, {shaking:.1} s of shaking from rest", m.name);
     if !group.is_empty() {
@@ -258,46 +232,23 @@ fn record_suite(plots: &Path, m: &Manifest, done: &[&Row]) -> Result<PathBuf, St
     let mut panels = empty_panels();
     for (i, p) in panels.iter_mut().enumerate() {
         let q = if i == 3 { 4 } else { i };
-        let sph: Vec<(f64, f64)> = done
-            .iter()
-            .enumerate()
-            .map(|(k, r)| ((k + 1) as f64, plotted(&r.design.as_ref().expect("done").sph)[q]))
-            .collect();
-        let two: Vec<(f64, f64)> = done
-            .iter()
-            .enumerate()
-            .map(|(k, r)| ((k + 1) as f64, plotted(&r.design.as_ref().expect("done").two_mass)[q]))
-            .collect();
-        let lin: Vec<(f64, f64)> = done
-            .iter()
-            .enumerate()
-            .map(|(k, r)| ((k + 1) as f64, plotted(&r.design.as_ref().expect("done").linear)[q]))
-            .collect();
+        let per_record = |src: fn(&Design) -> &Quantities| -> Vec<(f64, f64)> {
+            done.iter()
+                .enumerate()
+                .map(|(k, r)| ((k + 1) as f64, plotted(src(r.design.as_ref().expect("done")))[q]))
+                .collect()
+        };
+        let (sph, two, lin) = (per_record(|d| &d.sph), per_record(|d| &d.two_mass), per_record(|d| &d.linear));
         let (mean, sd) = mean_sd(&sph.iter().map(|p| p.1).collect::<Vec<_>>());
         let span = |y: f64| vec![(0.6, y), (done.len() as f64 + 0.4, y)];
         let num = |x: f64| if x.abs() < 1.0 { format!("{x:.4}") } else { format!("{x:.0}") };
-        p.series.push(Series {
-            label: format!("SPH mean {}", num(mean)),
-            points: span(mean),
-            color: BLUE,
-            style: Style::Line,
-        });
-        p.series.push(Series {
-            label: format!("SPH mean ± σ (σ = {})", num(sd)),
-            points: span(mean + sd),
-            color: BLUE,
-            style: Style::Dashed,
-        });
-        p.series.push(Series { label: String::new(), points: span(mean - sd), color: BLUE, style: Style::Dashed });
-        p.series.push(Series { label: "SPH".into(), points: sph, color: BLUE, style: Style::Points });
-        p.series.push(Series { label: "two-mass model".into(), points: two, color: RED, style: Style::Squares });
+        p.series.push(series(format!("SPH mean {}", num(mean)), span(mean), BLUE, Style::Line));
+        p.series.push(series(format!("SPH mean ± σ (σ = {})", num(sd)), span(mean + sd), BLUE, Style::Dashed));
+        p.series.push(series(String::new(), span(mean - sd), BLUE, Style::Dashed));
+        p.series.push(series("SPH", sph, BLUE, Style::Points));
+        p.series.push(series("two-mass model", two, RED, Style::Squares));
         if i < 3 {
-            p.series.push(Series {
-                label: "linear potential flow".into(),
-                points: lin,
-                color: GREEN,
-                style: Style::Squares,
-            });
+            p.series.push(series("linear potential flow", lin, GREEN, Style::Squares));
         }
         if i == 3 {
             p.title = "peak overturning moment about the base (with floor)".into();

@@ -102,7 +102,9 @@ pub fn run(dir: &Path, m: &Manifest, opts: &LocalOptions) -> Result<Tally, Strin
                 (State::Completed, false) => {
                     format!("completed (the process then exited with {status}; see {})", log.display())
                 }
-                (State::Resumable, _) if status.code() == Some(130) => "interrupted (checkpoint written)".to_string(),
+                (State::Resumable(_), _) if status.code() == Some(130) => {
+                    "interrupted (checkpoint written)".to_string()
+                }
                 (State::Failed(why), _) => format!("FAILED: {why}"),
                 (_, _) => format!("FAILED ({status}; see {})", log.display()),
             };

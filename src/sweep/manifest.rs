@@ -31,8 +31,10 @@ pub enum State {
     Pending,
     /// Files exist but no summary and no checkpoint: running now, or killed before it wrote one.
     Started,
-    /// A checkpoint to resume from (interrupted, or killed after a periodic checkpoint).
-    Resumable,
+    /// A checkpoint to resume from: `true` when the run stopped on Ctrl-C / SIGTERM (its
+    /// summary says "interrupted"), `false` while it runs or after it was killed (a periodic
+    /// checkpoint).
+    Resumable(bool),
     Completed,
     /// The run failed (summary.json says why); rerunning would fail the same way.
     Failed(String),
@@ -43,7 +45,8 @@ impl State {
         match self {
             State::Pending => "pending",
             State::Started => "started",
-            State::Resumable => "interrupted",
+            State::Resumable(true) => "interrupted",
+            State::Resumable(false) => "checkpointed",
             State::Completed => "completed",
             State::Failed(_) => "failed",
         }
@@ -51,7 +54,7 @@ impl State {
 
     /// Whether a (re)run has work to do.
     pub fn needs_run(&self) -> bool {
-        matches!(self, State::Pending | State::Started | State::Resumable)
+        matches!(self, State::Pending | State::Started | State::Resumable(_))
     }
 }
 
@@ -156,17 +159,19 @@ impl Manifest {
 /// The state of a run directory.
 pub fn state(run_dir: &Path) -> State {
     let summary = run_dir.join("summary.json");
+    let mut interrupted = false;
     if let Ok(text) = std::fs::read_to_string(&summary)
         && let Ok(v) = serde_json::from_str::<serde_json::Value>(&text)
     {
         match v["status"].as_str() {
             Some("completed") => return State::Completed,
             Some("failed") => return State::Failed(v["message"].as_str().unwrap_or("").to_string()),
+            Some("interrupted") => interrupted = true,
             _ => {}
         }
     }
     if run_dir.join(crate::checkpoint::FILE).exists() {
-        return State::Resumable;
+        return State::Resumable(interrupted);
     }
     let non_empty = std::fs::read_dir(run_dir).is_ok_and(|mut it| it.next().is_some());
     if non_empty { State::Started } else { State::Pending }

@@ -86,7 +86,7 @@ pub fn run_one(dir: &Path, index: usize, threads: usize, backend: BackendChoice)
                 format!("point {index} failed before ({why}); remove {} to run it again", run_dir.display()),
             ));
         }
-        State::Resumable => pool.install(|| crate::run::resume_run(&opts, &[])),
+        State::Resumable(_) => pool.install(|| crate::run::resume_run(&opts, &[])),
         State::Pending | State::Started => {
             let loaded = Case::load(Path::new(&m.case_file), &m.overrides(index)).map_err(|e| bad(e.to_string()))?;
             pool.install(|| crate::run::run_case(&loaded, &opts))
