@@ -93,28 +93,7 @@ pub fn run(dir: &Path, m: &Manifest, opts: &LocalOptions) -> Result<Tally, Strin
                 continue;
             };
             let (i, _child) = running.swap_remove(k);
-            // The run directory says how the point ended; the exit status only adds to it (a
-            // process can die at exit, e.g. in a graphics driver's teardown, after its run
-            // completed and wrote everything).
-            let log = log_path(dir, m, i);
-            let what = match (super::manifest::state(&m.run_dir(dir, i)), status.success()) {
-                (State::Completed, true) => "completed".to_string(),
-                (State::Completed, false) => {
-                    format!("completed (the process then exited with {status}; see {})", log.display())
-                }
-                (State::Resumable(_), _) if status.code() == Some(130) => {
-                    "interrupted (checkpoint written)".to_string()
-                }
-                (State::Failed(why), _) => format!("FAILED: {why}"),
-                (_, _) => format!("FAILED ({status}; see {})", log.display()),
-            };
-            if what.starts_with("completed") {
-                tally.completed += 1;
-            } else if what.starts_with("interrupted") {
-                tally.interrupted += 1;
-            } else {
-                tally.failed += 1;
-            }
+            let what = outcome(dir, m, i, status, &mut tally);
             progress(m, &tally, running.len(), &started, i, &what);
         }
     }
@@ -122,6 +101,26 @@ pub fn run(dir: &Path, m: &Manifest, opts: &LocalOptions) -> Result<Tally, Strin
         tally.interrupted += queue.count();
     }
     Ok(tally)
+}
+
+/// How point `i` ended, counted in the tally. The run directory says how; the exit status only
+/// adds to it (a process can die at exit, e.g. in a graphics driver's teardown, after its run
+/// completed and wrote everything).
+fn outcome(dir: &Path, m: &Manifest, i: usize, status: std::process::ExitStatus, tally: &mut Tally) -> String {
+    let log = log_path(dir, m, i);
+    let (what, count) = match (super::manifest::state(&m.run_dir(dir, i)), status.success()) {
+        (State::Completed, true) => ("completed".to_string(), &mut tally.completed),
+        (State::Completed, false) => {
+            (format!("completed (the process then exited with {status}; see {})", log.display()), &mut tally.completed)
+        }
+        (State::Resumable(_), _) if status.code() == Some(130) => {
+            ("interrupted (checkpoint written)".to_string(), &mut tally.interrupted)
+        }
+        (State::Failed(why), _) => (format!("FAILED: {why}"), &mut tally.failed),
+        (_, _) => (format!("FAILED ({status}; see {})", log.display()), &mut tally.failed),
+    };
+    *count += 1;
+    what
 }
 
 fn log_path(dir: &Path, m: &Manifest, i: usize) -> PathBuf {
