@@ -276,13 +276,13 @@ fn a_sweep_through_a_single_node_slurm_matches_the_local_sweep() {
     std::fs::write(&sweep, SWEEP.replace("CASE", &case.display().to_string())).unwrap();
     let (local, slurm) = (cluster.path("local"), cluster.path("slurm"));
 
-    say("the sweep locally, --jobs 2 --threads 1");
+    say("the sweep locally, --jobs 2 --threads 1 --backend cpu (no GPU adapter probe)");
     let o = sloshsph(&cluster)
         .args(["sweep"])
         .arg(&sweep)
         .arg("--out")
         .arg(&local)
-        .args(["--jobs", "2", "--threads", "1"])
+        .args(["--jobs", "2", "--threads", "1", "--backend", "cpu"])
         .output()
         .unwrap();
     eprintln!("{}", String::from_utf8_lossy(&o.stderr));
@@ -295,7 +295,7 @@ fn a_sweep_through_a_single_node_slurm_matches_the_local_sweep() {
             .arg(&sweep)
             .arg("--out")
             .arg(&slurm)
-            .args(["--scheduler", "slurm", "--partition", "ci", "--max-running", "2"])
+            .args(["--scheduler", "slurm", "--partition", "ci", "--max-running", "2", "--backend", "cpu"])
             .output()
             .unwrap();
         let text = String::from_utf8_lossy(&o.stdout).to_string();
