@@ -2,12 +2,11 @@
 //! factors k (spacing dx/k, h = 1.3 dx/k, the same fill, dt/k so the acoustic CFL is unchanged),
 //! with per-pass times, a CSV and a log-log plot of time per step against particle count.
 
-use crate::backend::CpuBackend;
 use crate::case::{Case, LoadedCase};
-use crate::cpu::CpuSolver;
-use crate::gpu::{self, PASS_NAMES};
-use crate::params::SimParams;
+use crate::engine::cpu::CpuEngine;
 use crate::setup::Setup;
+use crate::engine::gpu;
+use crate::schemes::ono2007;
 use crate::simulation::{BackendChoice, GPU_BATCH, Simulation};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -46,7 +45,7 @@ pub struct BenchRow {
     pub ns_per_particle_step: f64,
     pub mean_neighbours: f64,
     pub gpu_bytes_per_particle: f64,
-    /// Per-pass seconds per step, in the order of `gpu::PASS_NAMES` (GPU: timestamp queries;
+    /// Per-pass seconds per step, in the order of the scheme's recording (GPU: timestamp queries;
     /// CPU: wall-clock timers).
     #[serde(skip)]
     pub passes: Vec<(String, f64)>,
@@ -68,12 +67,12 @@ pub fn refined_case(base: &Case, k: u32, steps: u64) -> Result<Case, String> {
 
 /// Mean neighbours per particle (self included) on the initial lattice.
 fn mean_neighbours(case: &Case) -> f64 {
-    let s = Setup::from_case(case);
-    let p = SimParams::new(case, &s.grid, s.pos.len());
-    let n = s.pos.len();
-    let mut solver = CpuSolver::new(p, s.pos, s.vel, s.kind);
-    solver.compute([0.0, -9.8]).expect("the initial lattice is inside the grid");
-    solver.state.lists.entries() as f64 / n as f64
+    let mut sim = Simulation::cpu(case);
+    let n = sim.n_fluid + sim.n_wall;
+    let mut probes = Vec::new();
+    sim.compute_batch(1, &mut probes).expect("the initial lattice is inside the grid");
+    let cpu = sim.backend.as_any().and_then(|b| b.downcast_ref::<CpuEngine>()).expect("the CPU engine");
+    cpu.neighbour_entries() as f64 / n as f64
 }
 
 fn run_one(case: &Case, which: BenchBackend, opts: &BenchOptions) -> Result<BenchRow, String> {
@@ -84,13 +83,8 @@ fn run_one(case: &Case, which: BenchBackend, opts: &BenchOptions) -> Result<Benc
         }
     };
     let mut sim = Simulation::new(case, &choice)?;
-    if which == BenchBackend::Cpu {
-        // Time the passes of the CPU backend too.
-        let s = Setup::from_case(case);
-        let mut solver = CpuSolver::new(sim.params, s.pos, s.vel, s.kind);
-        solver.timers = Some((vec![0.0; PASS_NAMES.len()], 0));
-        sim.backend = Box::new(CpuBackend::new(solver, s.probes.all()));
-    }
+    // Time the passes of the CPU backend too.
+    sim.backend.profile_on();
     let device = sim.backend.describe();
     let mut probes = Vec::with_capacity(GPU_BATCH);
     let mut done = 0;
@@ -110,9 +104,7 @@ fn run_one(case: &Case, which: BenchBackend, opts: &BenchOptions) -> Result<Benc
     }
     let wall = t0.elapsed().as_secs_f64();
     let n = sim.n_fluid + sim.n_wall;
-    let g = sim.params.grid();
-    let watched = sim.wall_probes.all().len() as u64;
-    let bytes = gpu::memory_bytes(n as u64, g.n_cells() as u64, watched, sim.columns.n as u64, GPU_BATCH as u64);
+    let bytes = gpu::memory_bytes(&ono2007::SCHEME, &gpu::sizes(&sim.params, n, GPU_BATCH));
     Ok(BenchRow {
         backend: match which {
             BenchBackend::Cpu => "cpu".into(),
@@ -201,7 +193,8 @@ fn write_csv(path: &Path, rows: &[BenchRow]) -> Result<(), String> {
     .iter()
     .map(|s| s.to_string())
     .collect();
-    header.extend(PASS_NAMES.iter().map(|n| format!("{n}_us")));
+    let pass_names = ono2007::RECORDING.pass_names();
+    header.extend(pass_names.iter().map(|n| format!("{n}_us")));
     w.write_record(&header).map_err(|e| e.to_string())?;
     for r in rows {
         let mut rec = vec![
@@ -219,7 +212,7 @@ fn write_csv(path: &Path, rows: &[BenchRow]) -> Result<(), String> {
             format!("{:.2}", r.mean_neighbours),
             format!("{:.1}", r.gpu_bytes_per_particle),
         ];
-        for name in PASS_NAMES {
+        for &name in &pass_names {
             let t =
                 r.passes.iter().find(|(n, _)| n == name).map(|(_, t)| format!("{:.2}", t * 1e6)).unwrap_or_default();
             rec.push(t);

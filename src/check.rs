@@ -2,7 +2,7 @@
 
 use crate::case::{Case, ExcitationKind};
 use crate::excitation::Forcing;
-use crate::gpu;
+use crate::engine::gpu;
 use crate::setup::Setup;
 use crate::simulation::GPU_BATCH;
 use std::fmt::Write as _;
@@ -48,10 +48,16 @@ pub fn check(case: &Case, gpu_adapter: Option<Option<&str>>) -> Result<String, S
         k += stride;
     }
     let lim = step_limits(case, fmax);
-    let cells = setup.grid.n_cells() as u64;
-    let watched = setup.probes.all().len() as u64;
-    let columns = (case.tank.width / (case.output.wave_strip as f64 * case.particles.spacing)).ceil() as u64;
-    let gpu_bytes = gpu::memory_bytes(n as u64, cells, watched, columns, GPU_BATCH as u64);
+    let sizes = crate::fields::Sizes {
+        particles: n as u64,
+        cells: setup.grid.n_cells() as u64,
+        watched: setup.probes.all().len() as u64,
+        columns: (case.tank.width / (case.output.wave_strip as f64 * case.particles.spacing)).ceil() as u64,
+        batch: GPU_BATCH as u64,
+        reduce: crate::passes::probes::REDUCE as u64,
+        faults: gpu::FAULTS,
+    };
+    let gpu_bytes = gpu::memory_bytes(&crate::schemes::ono2007::SCHEME, &sizes);
     let mut s = String::new();
     let _ = writeln!(s, "case {}: valid", case.name);
     let _ = writeln!(s, "particles: {} fluid + {} wall = {n}", setup.n_fluid, setup.n_wall);
@@ -100,7 +106,7 @@ pub fn check(case: &Case, gpu_adapter: Option<Option<&str>>) -> Result<String, S
             _ => "none".to_string(),
         }
     );
-    let cpu_bytes = n as u64 * (2 * 8 * 3 + 4 * 6 + 16 + 8 + 4 + 8 + 21 * 12) + cells * 16;
+    let cpu_bytes = n as u64 * (2 * 8 * 3 + 4 * 6 + 16 + 8 + 4 + 8 + 21 * 12) + sizes.cells * 16;
     let _ = writeln!(
         s,
         "memory: GPU ≈ {:.1} MiB ({:.0} B per particle), CPU ≈ {:.1} MiB",
@@ -110,7 +116,7 @@ pub fn check(case: &Case, gpu_adapter: Option<Option<&str>>) -> Result<String, S
     );
     let _ = writeln!(s, "grid: {} × {} cells of {:.5} m", setup.grid.nx, setup.grid.ny, setup.grid.cell);
     if let Some(adapter) = gpu_adapter {
-        let max_binding = 16 * (n as u64).max(GPU_BATCH as u64 * (watched + columns));
+        let max_binding = 16 * (n as u64).max(GPU_BATCH as u64 * (sizes.watched + sizes.columns));
         match gpu::context::open(adapter, false, max_binding, false) {
             Ok(ctx) => {
                 let _ = writeln!(s, "GPU: {} ({:?}): the limits the passes need hold", ctx.info.name, ctx.info.backend);

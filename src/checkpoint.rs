@@ -3,10 +3,13 @@
 //! waiting for their window, the VTK index and the lengths of the CSV files at that moment.
 //!
 //! Layout: the 8 bytes `SLOSHCK1`, a little-endian u64 header length, the header as JSON, then
-//! positions, half-step velocities and predicted velocities (f32 pairs) and kinds (u32), by id.
+//! the step state (`fields::StepState::encode`: each checkpointed field of the scheme, by id; for
+//! the paper's scheme positions, half-step velocities and predicted velocities as f32 pairs and
+//! kinds as u32).
 //! Written to a temporary file and renamed into place.
 
-use crate::backend::BoundaryState;
+use crate::fields::StepState;
+use crate::schemes::ono2007;
 use crate::case::Case;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -31,23 +34,21 @@ pub struct Header {
     pub wall_pressure_len: u64,
 }
 
-pub fn write(path: &Path, header: &Header, state: &BoundaryState) -> Result<(), String> {
+pub fn write(path: &Path, header: &Header, state: &StepState) -> Result<(), String> {
     let json = serde_json::to_vec(header).map_err(|e| e.to_string())?;
-    let mut buf = Vec::with_capacity(16 + json.len() + state.pos.len() * 28);
+    let particles = state.encode();
+    let mut buf = Vec::with_capacity(16 + json.len() + particles.len());
     buf.extend_from_slice(MAGIC);
     buf.extend_from_slice(&(json.len() as u64).to_le_bytes());
     buf.extend_from_slice(&json);
-    for a in [&state.pos, &state.vel, &state.vpred] {
-        buf.extend_from_slice(bytemuck::cast_slice(a));
-    }
-    buf.extend_from_slice(bytemuck::cast_slice(&state.kind));
+    buf.extend_from_slice(&particles);
     let tmp = path.with_extension("bin.tmp");
     std::fs::write(&tmp, &buf)
         .and_then(|_| std::fs::rename(&tmp, path))
         .map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
 
-pub fn read(path: &Path) -> Result<(Header, BoundaryState), String> {
+pub fn read(path: &Path) -> Result<(Header, StepState), String> {
     let bad = |m: &str| format!("{}: {m}", path.display());
     let data = std::fs::read(path)
         .map_err(|e| format!("cannot read {}: {e} (is this a run directory with a checkpoint?)", path.display()))?;
@@ -61,12 +62,6 @@ pub fn read(path: &Path) -> Result<(Header, BoundaryState), String> {
         return Err(bad(&format!("version {} (this build reads {VERSION})", header.version)));
     }
     let rest = &data[16 + hl..];
-    if rest.len() % 28 != 0 {
-        return Err(bad("particle arrays of the wrong length"));
-    }
-    let n = rest.len() / 28;
-    let v2 = |k: usize| -> Vec<[f32; 2]> { bytemuck::pod_collect_to_vec(&rest[k * 8 * n..(k + 1) * 8 * n]) };
-    let state =
-        BoundaryState { pos: v2(0), vel: v2(1), vpred: v2(2), kind: bytemuck::pod_collect_to_vec(&rest[24 * n..]) };
+    let state = StepState::decode(ono2007::FIELDS, rest).map_err(|e| bad(&e))?;
     Ok((header, state))
 }

@@ -1,10 +1,10 @@
-//! Monaghan–Lattanzio cubic spline kernel in 2-D (DESIGN.md §1).
+//! Monaghan–Lattanzio cubic spline kernel in 2-D (docs/design.md).
 //!
 //! Support radius 2h, normalisation σ = 10 / (7 π h²). The gradient is returned as
 //! (dW/dr) / r so that ∇ᵢWᵢⱼ = grad_w_over_r · (xᵢ − xⱼ); the factor is finite at r = 0, so
 //! neighbour loops need no special case for the self term (its x_ij is zero).
 //!
-//! The arithmetic here is mirrored operation for operation by `shaders/prelude.wgsl`.
+//! The arithmetic here is mirrored operation for operation by `passes/kernel.wgsl`.
 
 /// Kernel constants derived once from h (kept in `f32`, as the shaders see them).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -22,7 +22,7 @@ pub struct CubicSpline {
 impl CubicSpline {
     pub fn new(h: f32) -> Self {
         let hd = h as f64;
-        let sigma = 10.0 / (7.0 * std::f64::consts::PI * hd * hd);
+        let sigma = crate::dim::cubic_spline_sigma(hd);
         CubicSpline {
             h,
             inv_h: (1.0 / hd) as f32,

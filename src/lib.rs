@@ -1,27 +1,32 @@
 //! sloshsph: SPH for seismic sloshing in liquid-storage tanks (Ono, Iwamoto & Scawthorn 2007),
 //! with wall loads compared against Housner (1957).
 //!
-//! Module map (DESIGN.md §3): `case` (schema, overrides, validation) → `setup` (particles) →
-//! `params` (the POD struct every pass reads) → `cpu` (one twin per GPU pass) → `simulation`
-//! (stepping) → `probes` (what the paper measures) → `theory` (Housner, hydrostatics) →
-//! `output` and `run` (files).
+//! Module map (docs/design.md): `case` (schema, overrides, validation) → `setup` (particles) →
+//! `dim` (the dimension seam) → `params` (the POD struct every pass reads) → `fields` (particle
+//! fields declared once) → `passes` (the registry: each pass's WGSL, bindings and CPU twin) →
+//! `schemes` (fields + the recorded step) → `engine` (the CPU and GPU engines that run a
+//! recording) → `simulation` (stepping) → `probes` (what the paper measures) → `theory`
+//! (Housner, hydrostatics) → `output` and `run` (files).
 
-pub mod backend;
 pub mod bench;
 pub mod case;
 pub mod check;
 pub mod checkpoint;
-pub mod cpu;
+pub mod dim;
+pub mod engine;
 pub mod excitation;
-pub mod gpu;
+pub mod faults;
+pub mod fields;
 pub mod kernel;
 pub mod output;
+pub mod passes;
 pub mod params;
 pub mod plot;
 pub mod probes;
 pub mod records;
 pub mod report;
 pub mod run;
+pub mod schemes;
 pub mod setup;
 pub mod simulation;
 pub mod study;

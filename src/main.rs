@@ -91,7 +91,7 @@ enum Command {
         #[arg(long)]
         profile: bool,
         /// Workgroup size of the GPU particle passes.
-        #[arg(long, default_value_t = sloshsph::gpu::DEFAULT_WORKGROUP, value_parser = clap::value_parser!(u32).range(1..=256))]
+        #[arg(long, default_value_t = sloshsph::engine::gpu::DEFAULT_WORKGROUP, value_parser = clap::value_parser!(u32).range(1..=256))]
         workgroup: u32,
         /// Override a case field: --set time.end=3.0 (repeatable; same validation as the file).
         #[arg(long = "set", value_name = "KEY=VALUE")]
@@ -149,7 +149,7 @@ enum Command {
         out: PathBuf,
         #[arg(long, value_name = "NAME")]
         adapter: Option<String>,
-        #[arg(long, default_value_t = sloshsph::gpu::DEFAULT_WORKGROUP, value_parser = clap::value_parser!(u32).range(1..=256))]
+        #[arg(long, default_value_t = sloshsph::engine::gpu::DEFAULT_WORKGROUP, value_parser = clap::value_parser!(u32).range(1..=256))]
         workgroup: u32,
         /// Worker threads for the CPU backend (default: all cores).
         #[arg(long)]
@@ -195,7 +195,7 @@ fn main() -> ExitCode {
             }
         }
         Command::Adapters => {
-            let list = sloshsph::gpu::context::describe_adapters();
+            let list = sloshsph::engine::gpu::context::describe_adapters();
             if list.is_empty() {
                 println!("wgpu sees no adapter; the CPU backend (--backend cpu) still runs");
             }
@@ -247,7 +247,7 @@ fn main() -> ExitCode {
             let backend = match backend {
                 Backend::Auto => BackendChoice::Auto { adapter: None },
                 Backend::Gpu => {
-                    BackendChoice::Gpu { adapter: None, profile: false, workgroup: sloshsph::gpu::DEFAULT_WORKGROUP }
+                    BackendChoice::Gpu { adapter: None, profile: false, workgroup: sloshsph::engine::gpu::DEFAULT_WORKGROUP }
                 }
                 Backend::Cpu => BackendChoice::Cpu,
             };

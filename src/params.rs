@@ -1,7 +1,7 @@
 //! Parameters shared by every pass, as one `#[repr(C)]` plain-old-data struct.
 //!
-//! The GPU passes will read the same bytes as a uniform buffer (`shaders/prelude.wgsl`), so
-//! every field is a 4-byte scalar and the struct is padded to a multiple of 16 bytes.
+//! The GPU passes read the same bytes as a uniform buffer (`passes/params.wgsl`), so every field
+//! is a 4-byte scalar and the struct is padded to a multiple of 16 bytes.
 
 use crate::case::{Case, NegativePressure};
 use crate::kernel::CubicSpline;
@@ -98,8 +98,17 @@ impl GridGeometry {
     }
 }
 
+/// What the probes pass measures: how many wall particles it watches and the surface columns.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ProbeLayout {
+    pub watched: u32,
+    pub columns: u32,
+    /// Width of a surface column, m.
+    pub column_width: f64,
+}
+
 impl SimParams {
-    pub fn new(case: &Case, grid: &GridGeometry, n_particles: usize) -> Self {
+    pub fn new(case: &Case, grid: &GridGeometry, n_particles: usize, probes: ProbeLayout) -> Self {
         let dx = case.particles.spacing;
         let rho0 = case.fluid.density;
         let kernel = CubicSpline::new(case.h() as f32);
@@ -113,7 +122,7 @@ impl SimParams {
             grid_origin_x: grid.origin[0],
             grid_origin_y: grid.origin[1],
             inv_cell: 1.0 / grid.cell,
-            mass: (rho0 * dx * dx) as f32,
+            mass: crate::dim::particle_mass(rho0, dx) as f32,
             h: kernel.h,
             inv_h: kernel.inv_h,
             sigma: kernel.sigma,
@@ -131,9 +140,9 @@ impl SimParams {
             phi2: ((case.scheme.phi_factor * h) * (case.scheme.phi_factor * h)) as f32,
             dt: case.dt() as f32,
             gravity: case.gravity as f32,
-            n_watched: 0,
-            n_columns: 1,
-            inv_column_width: (1.0 / case.tank.width) as f32,
+            n_watched: probes.watched,
+            n_columns: probes.columns,
+            inv_column_width: (1.0 / probes.column_width) as f32,
             epsilon: case.output.pressure_smoothing as f32,
             two_thirds: 2.0f32 / 3.0f32,
             density_min: case.scheme.density_band[0] as f32,

@@ -1,4 +1,4 @@
-//! From raw per-step probe values (`cpu::probes`, or the GPU's probes pass) to what the paper
+//! From raw per-step probe values (`passes::probes`, on either engine) to what the paper
 //! measures (DESIGN.md §2): wall pressures smoothed in time by a centred rectangular window,
 //! wall loads, wave heights at the walls and the free-surface slope.
 //!
@@ -15,7 +15,7 @@
 //!   column centres, over the columns that hold fluid.
 //! - Front: the right edge of the rightmost column that holds fluid (resolution: one column).
 
-use crate::cpu::StepProbes;
+use crate::passes::probes::StepProbes;
 use std::collections::VecDeque;
 
 /// The surface measures of one step.

@@ -142,7 +142,7 @@ pub fn resume_run(opts: &RunOptions, overrides: &[String]) -> Result<Summary, Ru
 fn drive(
     loaded: &LoadedCase,
     opts: &RunOptions,
-    resume: Option<(crate::checkpoint::Header, crate::backend::BoundaryState)>,
+    resume: Option<(crate::checkpoint::Header, crate::fields::StepState)>,
 ) -> Result<Summary, RunError> {
     let case = &loaded.case;
     let mut sim =
@@ -421,8 +421,8 @@ fn write_snapshot(
     if sim.case.output.vtk {
         for (kind, name) in [(crate::params::KIND_FLUID, "fluid"), (crate::params::KIND_WALL, "walls")] {
             let idx: Vec<usize> = (0..s.pos.len()).filter(|&i| s.kind[i] == kind).collect();
-            let pos: Vec<[f32; 2]> = idx.iter().map(|&i| s.pos[i]).collect();
-            let vel: Vec<[f32; 2]> = idx.iter().map(|&i| s.vel[i]).collect();
+            let pos: Vec<[f32; 2]> = idx.iter().map(|&i| s.pos[i].to_array()).collect();
+            let vel: Vec<[f32; 2]> = idx.iter().map(|&i| s.vel[i].to_array()).collect();
             let rho: Vec<f32> = idx.iter().map(|&i| s.rho[i]).collect();
             let p: Vec<f32> = idx.iter().map(|&i| s.p[i]).collect();
             let id: Vec<u32> = idx.iter().map(|&i| i as u32).collect();
@@ -526,8 +526,8 @@ fn checkpoint_header(
 
 /// Advances the pending step and reads the state at that boundary; a device failure comes back
 /// as the run's failure message.
-fn boundary_state(sim: &mut Simulation, step: u64) -> Result<crate::backend::BoundaryState, String> {
-    sim.backend.advance_pending().and_then(|_| sim.backend.boundary_state()).map_err(|e| device_failure(sim, step, e))
+fn boundary_state(sim: &mut Simulation, step: u64) -> Result<crate::fields::StepState, String> {
+    sim.backend.advance_pending().and_then(|_| sim.backend.step_state()).map_err(|e| device_failure(sim, step, e))
 }
 
 /// The message of a device that failed between steps (reading the state back).
@@ -535,7 +535,7 @@ fn device_failure(sim: &Simulation, step: u64, detail: String) -> String {
     crate::simulation::StepError {
         step,
         t: sim.time_of(step),
-        fault: crate::cpu::Fault::Device,
+        fault: crate::faults::Fault::Device,
         acoustic_cfl: sim.case.acoustic_cfl(),
         detail: Some(detail),
     }

@@ -7,6 +7,7 @@
 //! without gaps or double particles.
 
 use crate::case::{Case, Top};
+use crate::dim::{Vector, vector};
 use crate::params::{GridGeometry, KIND_FLUID, KIND_WALL};
 
 /// Which inner-layer wall particles the probes watch, by particle id, in order along the wall.
@@ -30,8 +31,8 @@ impl WallProbes {
 /// Particles in id order (id = index here) with what the run needs to know about them.
 #[derive(Clone, Debug)]
 pub struct Setup {
-    pub pos: Vec<[f32; 2]>,
-    pub vel: Vec<[f32; 2]>,
+    pub pos: Vec<Vector>,
+    pub vel: Vec<Vector>,
     pub kind: Vec<u32>,
     pub n_fluid: usize,
     pub n_wall: usize,
@@ -66,7 +67,7 @@ impl Setup {
                     continue;
                 }
                 if blocks.iter().any(|r| inside(r, x, y)) {
-                    pos.push([at(i), at(j)]);
+                    pos.push(vector(at(i), at(j)));
                     kind.push(KIND_FLUID);
                 }
             }
@@ -76,13 +77,13 @@ impl Setup {
             for i in 0..nx {
                 let (x, y) = (centre(i), centre(j));
                 if baffles.iter().any(|r| inside(r, x, y)) {
-                    pos.push([at(i), at(j)]);
+                    pos.push(vector(at(i), at(j)));
                     kind.push(KIND_WALL);
                 }
             }
         }
         let mut probes = WallProbes::default();
-        let wall = |p: [f32; 2], kind: &mut Vec<u32>, pos: &mut Vec<[f32; 2]>| -> u32 {
+        let wall = |p: Vector, kind: &mut Vec<u32>, pos: &mut Vec<Vector>| -> u32 {
             pos.push(p);
             kind.push(KIND_WALL);
             (pos.len() - 1) as u32
@@ -90,18 +91,18 @@ impl Setup {
         // Floor (and roof) rows include the corner blocks.
         for k in 0..layers {
             for i in -layers..nx + layers {
-                wall([at(i), at(-1 - k)], &mut kind, &mut pos);
+                wall(vector(at(i), at(-1 - k)), &mut kind, &mut pos);
             }
         }
         for k in 0..layers {
             for j in 0..ny {
-                let id = wall([at(-1 - k), at(j)], &mut kind, &mut pos);
+                let id = wall(vector(at(-1 - k), at(j)), &mut kind, &mut pos);
                 if k == 0 {
                     probes.left.push(id);
                 }
             }
             for j in 0..ny {
-                let id = wall([at(nx + k), at(j)], &mut kind, &mut pos);
+                let id = wall(vector(at(nx + k), at(j)), &mut kind, &mut pos);
                 if k == 0 {
                     probes.right.push(id);
                 }
@@ -110,7 +111,7 @@ impl Setup {
         if case.tank.top == Top::Roof {
             for k in 0..layers {
                 for i in -layers..nx + layers {
-                    let id = wall([at(i), at(ny + k)], &mut kind, &mut pos);
+                    let id = wall(vector(at(i), at(ny + k)), &mut kind, &mut pos);
                     if k == 0 && (0..nx).contains(&i) {
                         probes.roof.push(id);
                     }
@@ -131,7 +132,7 @@ impl Setup {
         };
         let hi = [case.tank.width + outer + support, top];
         let grid = GridGeometry::covering(lo, hi, support);
-        let vel = vec![[0.0; 2]; pos.len()];
+        let vel = vec![Vector::ZERO; pos.len()];
         Setup { pos, vel, kind, n_fluid, n_wall, probes, grid }
     }
 }

@@ -1,13 +1,18 @@
 //! A case set up on a backend: the particles, the probes and the references, stepped in batches.
 //! Used by `run` (which adds the outputs) and directly by tests.
 
-use crate::backend::{Backend, BoundaryState, CpuBackend, ParticleSnapshot};
 use crate::case::Case;
-use crate::cpu::{CpuSolver, Fault, StepProbes};
+use crate::dim::{Vector, vector};
+use crate::engine::backend::{Backend, ParticleSnapshot};
+use crate::engine::cpu::CpuEngine;
+use crate::engine::gpu::{self, GpuEngine};
 use crate::excitation::{Forcing, gravity};
-use crate::gpu::{self, GpuSolver};
-use crate::params::SimParams;
+use crate::faults::Fault;
+use crate::fields::{Array, StepState};
+use crate::params::{ProbeLayout, SimParams};
+use crate::passes::probes::StepProbes;
 use crate::probes::Columns;
+use crate::schemes::{Scheme, ono2007};
 use crate::setup::{Setup, WallProbes};
 use crate::theory::Housner;
 use std::fmt;
@@ -58,7 +63,7 @@ impl fmt::Display for StepError {
 
 impl std::error::Error for StepError {}
 
-/// Which backend to run on (DESIGN.md §3).
+/// Which backend to run on (docs/design.md, "Backends").
 #[derive(Clone, Debug, PartialEq)]
 pub enum BackendChoice {
     /// A hardware GPU when wgpu sees one, otherwise the CPU.
@@ -84,7 +89,7 @@ pub struct Simulation {
     pub n_wall: usize,
     pub wall_probes: WallProbes,
     /// Initial positions by id.
-    pub initial_pos: Vec<[f32; 2]>,
+    pub initial_pos: Vec<Vector>,
     pub backend: Box<dyn Backend>,
     /// Why `auto` chose what it chose (None for an explicit choice).
     pub backend_note: Option<String>,
@@ -105,60 +110,29 @@ impl Simulation {
         Self::start(case, choice, None)
     }
 
-    /// As `new`; with `restore`, from a state at a step boundary after that many steps.
-    pub fn start(case: &Case, choice: &BackendChoice, restore: Option<(&BoundaryState, u64)>) -> Result<Self, String> {
+    /// As `new`; with `restore`, from a step state after that many steps (a checkpoint).
+    pub fn start(case: &Case, choice: &BackendChoice, restore: Option<(&StepState, u64)>) -> Result<Self, String> {
         let forcing = Forcing::from_case(case).map_err(|e| e.to_string())?;
         let setup = Setup::from_case(case);
         let columns = Columns::new(case.tank.width, case.particles.spacing, case.output.wave_strip, case.fluid.depth);
-        let mut params = SimParams::new(case, &setup.grid, setup.pos.len());
         let watched = setup.probes.all();
-        params.n_watched = watched.len() as u32;
-        params.n_columns = columns.n as u32;
-        params.inv_column_width = (1.0 / columns.width) as f32;
+        let layout = ProbeLayout { watched: watched.len() as u32, columns: columns.n as u32, column_width: columns.width };
+        let params = SimParams::new(case, &setup.grid, setup.pos.len(), layout);
         let housner = Housner {
             rho: case.fluid.density,
             g: case.gravity,
             depth: case.fluid.depth,
             half_width: 0.5 * case.tank.width,
         };
-        let n = setup.pos.len() as u64;
-        let (pos, vel, vpred, kind, steps) = match restore {
-            Some((s, k)) => {
-                if s.pos.len() != setup.pos.len() {
-                    return Err(format!(
-                        "the checkpoint holds {} particles, the case {}",
-                        s.pos.len(),
-                        setup.pos.len()
-                    ));
-                }
-                (s.pos.clone(), s.vel.clone(), s.vpred.clone(), s.kind.clone(), k)
+        let (state, steps) = match restore {
+            Some((s, _)) if s.particles() != setup.pos.len() => {
+                return Err(format!("the checkpoint holds {} particles, the case {}", s.particles(), setup.pos.len()));
             }
-            None => (setup.pos.clone(), setup.vel.clone(), setup.vel.clone(), setup.kind.clone(), 0),
+            Some((s, k)) => (s.clone(), k),
+            None => (initial_state(&setup), 0),
         };
-        let max_binding = 16 * n.max(GPU_BATCH as u64 * (watched.len() as u64 + columns.n as u64));
-        let open_gpu = |adapter: &Option<String>, hardware_only: bool, profile: bool, workgroup: u32| {
-            gpu::context::open(adapter.as_deref(), hardware_only, max_binding, profile).map(|ctx| {
-                Box::new(GpuSolver::with_state(
-                    ctx, params, &pos, &vel, &vpred, &kind, &watched, GPU_BATCH, workgroup, steps,
-                )) as Box<dyn Backend>
-            })
-        };
-        let cpu = || {
-            let mut solver = CpuSolver::new(params, pos.clone(), vel.clone(), kind.clone());
-            solver.state.vpred = vpred.clone();
-            solver.first_step = steps == 0;
-            Box::new(CpuBackend::new(solver, watched.clone())) as Box<dyn Backend>
-        };
-        let (backend, backend_note) = match choice {
-            BackendChoice::Cpu => (cpu(), None),
-            BackendChoice::Gpu { adapter, profile, workgroup } => {
-                (open_gpu(adapter, false, *profile, *workgroup)?, None)
-            }
-            BackendChoice::Auto { adapter } => match open_gpu(adapter, true, false, gpu::DEFAULT_WORKGROUP) {
-                Ok(b) => (b, Some("auto: a hardware GPU is present".to_string())),
-                Err(e) => (cpu(), Some(format!("auto: {e}; using the CPU backend"))),
-            },
-        };
+        let engine = Engines { scheme: ono2007::SCHEME, params, state: &state, watched: &watched, steps };
+        let (backend, backend_note) = engine.open(choice)?;
         Ok(Simulation {
             case: case.clone(),
             params,
@@ -191,10 +165,10 @@ impl Simulation {
 
     /// Computes the next `n` steps (each advanced from the one before), appending their probes.
     pub fn compute_batch(&mut self, n: usize, out: &mut Vec<StepProbes>) -> Result<(), StepError> {
-        let bodies: Vec<[f32; 2]> = (0..n as u64)
+        let bodies: Vec<Vector> = (0..n as u64)
             .map(|k| {
                 let t = self.time_of(self.step + k);
-                [self.forcing.a_x(t) as f32, -gravity(&self.case, t) as f32]
+                vector(self.forcing.a_x(t) as f32, -gravity(&self.case, t) as f32)
             })
             .collect();
         let res = self.backend.compute_steps(&bodies, out);
@@ -225,5 +199,60 @@ impl Simulation {
     /// Total fluid mass per unit width, kg/m.
     pub fn fluid_mass(&self) -> f64 {
         self.n_fluid as f64 * self.params.mass as f64
+    }
+}
+
+/// The step state of the initial particles: at rest, v_{−½} = v₀ = 0.
+pub fn initial_state(setup: &Setup) -> StepState {
+    let fields = vec![
+        ("pos", Array::Vector(setup.pos.clone())),
+        ("vel", Array::Vector(setup.vel.clone())),
+        ("vpred", Array::Vector(setup.vel.clone())),
+        ("kind", Array::U32(setup.kind.clone())),
+    ];
+    StepState { fields }
+}
+
+/// What either engine starts from.
+struct Engines<'a> {
+    scheme: Scheme,
+    params: SimParams,
+    state: &'a StepState,
+    watched: &'a [u32],
+    steps: u64,
+}
+
+impl Engines<'_> {
+    fn cpu(&self) -> Box<dyn Backend> {
+        Box::new(CpuEngine::new(self.scheme, self.params, self.state, self.watched, self.steps == 0))
+    }
+
+    fn gpu(&self, adapter: &Option<String>, hardware_only: bool, profile: bool, workgroup: u32) -> Result<Box<dyn Backend>, String> {
+        // The largest buffer: a 16-byte field per particle, or the probe slots of a batch.
+        let probes = GPU_BATCH as u64 * (self.params.n_watched as u64 + self.params.n_columns as u64);
+        let max_binding = 16 * (self.state.particles() as u64).max(probes);
+        let ctx = gpu::context::open(adapter.as_deref(), hardware_only, max_binding, profile)?;
+        Ok(Box::new(GpuEngine::new(
+            ctx,
+            self.scheme,
+            self.params,
+            self.state,
+            self.watched,
+            GPU_BATCH,
+            workgroup,
+            self.steps,
+        )))
+    }
+
+    /// The backend `choice` asks for, and for `auto` why it chose what it chose.
+    fn open(&self, choice: &BackendChoice) -> Result<(Box<dyn Backend>, Option<String>), String> {
+        Ok(match choice {
+            BackendChoice::Cpu => (self.cpu(), None),
+            BackendChoice::Gpu { adapter, profile, workgroup } => (self.gpu(adapter, false, *profile, *workgroup)?, None),
+            BackendChoice::Auto { adapter } => match self.gpu(adapter, true, false, gpu::DEFAULT_WORKGROUP) {
+                Ok(b) => (b, Some("auto: a hardware GPU is present".to_string())),
+                Err(e) => (self.cpu(), Some(format!("auto: {e}; using the CPU backend"))),
+            },
+        })
     }
 }

@@ -1,0 +1,222 @@
+//! The CPU engine: runs a scheme's recording by calling each pass's twin on arrays declared by
+//! the scheme's fields, parallel over particles with rayon. Every value a particle gets depends
+//! only on its neighbours in a fixed order, so the result does not depend on the thread count.
+
+use super::backend::{Backend, BatchFailure, ParticleSnapshot, snapshot_fields};
+use crate::dim::Vector;
+use crate::faults::Fault;
+use crate::fields::{Array, Arrays, ElemType, Sizes, StepState};
+use crate::params::{SimParams, StepUniform};
+use crate::passes::TwinArgs;
+use crate::passes::neighbours::NeighbourLists;
+use crate::passes::probes::{REDUCE, StepProbes};
+use crate::schemes::Scheme;
+use crate::schemes::recording::Op;
+
+/// How the neighbour passes get their neighbours on the CPU.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CpuMode {
+    /// Every pass walks the grid, as the shaders do.
+    Twin,
+    /// `density` records neighbour lists that the later passes of the step replay; same bits,
+    /// faster (the default).
+    Listed,
+}
+
+/// Seconds per pass name and the steps timed (`--profile`).
+#[derive(Clone, Debug, Default)]
+pub struct Timers {
+    pub seconds: Vec<(&'static str, f64)>,
+    pub steps: u64,
+}
+
+impl Timers {
+    fn add(&mut self, name: &'static str, s: f64) {
+        match self.seconds.iter_mut().find(|(n, _)| *n == name) {
+            Some((_, t)) => *t += s,
+            None => self.seconds.push((name, s)),
+        }
+    }
+}
+
+/// The CPU engine: a scheme's arrays, its parameters and the watched wall particles.
+#[derive(Clone, Debug)]
+pub struct CpuEngine {
+    pub scheme: Scheme,
+    pub params: SimParams,
+    pub arrays: Arrays,
+    pub mode: CpuMode,
+    lists: NeighbourLists,
+    pub timers: Option<Timers>,
+    /// True until the first leap-frog step (which kicks by dt/2).
+    pub first_step: bool,
+    /// The last computed step is not advanced yet.
+    pending: bool,
+    pub threads: usize,
+}
+
+impl CpuEngine {
+    /// From a step state by id (the initial particles or a checkpoint); `first_step`: no step has
+    /// been taken yet.
+    pub fn new(scheme: Scheme, params: SimParams, state: &StepState, watched: &[u32], first_step: bool) -> Self {
+        let n = state.particles();
+        let sizes = Sizes {
+            particles: n as u64,
+            cells: params.grid().n_cells() as u64,
+            watched: watched.len() as u64,
+            columns: params.n_columns as u64,
+            batch: 1,
+            reduce: REDUCE as u64,
+            faults: 3,
+        };
+        let mut arrays = Arrays::new(scheme.fields, &sizes);
+        for (name, a) in &state.fields {
+            *arrays.array_mut(name) = a.clone();
+        }
+        arrays.put("id", (0..n as u32).collect::<Vec<u32>>());
+        arrays.put("index_of_id", (0..n as u32).collect::<Vec<u32>>());
+        arrays.put("watched", watched.to_vec());
+        CpuEngine {
+            scheme,
+            params,
+            arrays,
+            mode: CpuMode::Listed,
+            lists: NeighbourLists::default(),
+            timers: None,
+            first_step,
+            pending: false,
+            threads: rayon::current_num_threads(),
+        }
+    }
+
+    /// Runs ops in order, calling `seen(k, op, arrays)` after each (k counts from `first`).
+    fn run(
+        &mut self,
+        ops: &[Op],
+        body: Vector,
+        probes: &mut StepProbes,
+        seen: &mut dyn FnMut(&Op, &Arrays),
+    ) -> Result<(), Fault> {
+        let step = StepUniform { body_x: body.x, body_y: body.y, first_step: self.first_step as u32, slot: 0 };
+        for op in ops {
+            let t0 = self.timers.is_some().then(std::time::Instant::now);
+            match *op {
+                Op::Clear(f) => clear(self.arrays.array_mut(f)),
+                Op::Dispatch(pass) | Op::Gather { pass, .. } => {
+                    let field = if let Op::Gather { field, .. } = *op { Some(field) } else { None };
+                    let mut args = TwinArgs {
+                        params: &self.params,
+                        step,
+                        arrays: &mut self.arrays,
+                        field,
+                        lists: (self.mode == CpuMode::Listed).then_some(&mut self.lists),
+                        probes,
+                    };
+                    (pass.twin)(&mut args)?;
+                }
+            }
+            if let (Some(t), Some(timers), Some(pass)) = (t0, self.timers.as_mut(), op.pass()) {
+                timers.add(pass.name, t.elapsed().as_secs_f64());
+            }
+            seen(op, &self.arrays);
+        }
+        Ok(())
+    }
+
+    /// One step: advance the previous one if pending, compute, probe. `seen` is called after
+    /// every op (the per-dispatch twin test); on a fault the step stays unfinished.
+    pub fn step_observed(
+        &mut self,
+        body: Vector,
+        probes: &mut StepProbes,
+        seen: &mut dyn FnMut(&Op, &Arrays),
+    ) -> Result<(), Fault> {
+        let rec = self.scheme.recording;
+        self.advance_with(seen);
+        self.run(rec.compute, body, probes, seen)?;
+        self.pending = true;
+        self.run(rec.probe, body, probes, seen)?;
+        if let Some(t) = self.timers.as_mut() {
+            t.steps += 1;
+        }
+        Ok(())
+    }
+
+    fn advance_with(&mut self, seen: &mut dyn FnMut(&Op, &Arrays)) {
+        if self.pending {
+            let mut unused = StepProbes::default();
+            self.run(self.scheme.recording.advance, Vector::ZERO, &mut unused, seen)
+                .expect("the advance phase cannot fault");
+            self.first_step = false;
+            self.pending = false;
+        }
+    }
+
+    /// Total neighbour entries of the last step's lists (the fast path's mean neighbour count).
+    pub fn neighbour_entries(&self) -> usize {
+        self.lists.entries()
+    }
+
+    /// A field in id order.
+    pub fn by_id(&self, name: &str) -> Array {
+        self.arrays.array(name).by_id(self.arrays.get::<u32>("id"))
+    }
+
+    /// A field in cell order (as computed).
+    pub fn field<T: ElemType>(&self, name: &str) -> &[T] {
+        self.arrays.get(name)
+    }
+}
+
+fn clear(a: &mut Array) {
+    match a {
+        Array::U32(v) => v.fill(0),
+        Array::F32(v) => v.fill(0.0),
+        Array::Vector(v) => v.fill(Vector::ZERO),
+        Array::Stress(v) => v.fill(crate::dim::Stress::ZERO),
+    }
+}
+
+impl Backend for CpuEngine {
+    fn describe(&self) -> String {
+        format!("cpu ({} threads)", self.threads)
+    }
+
+    fn compute_steps(&mut self, bodies: &[Vector], out: &mut Vec<StepProbes>) -> Result<(), BatchFailure> {
+        for (index, &body) in bodies.iter().enumerate() {
+            let mut p = StepProbes::default();
+            self.step_observed(body, &mut p, &mut |_, _| {}).map_err(|fault| BatchFailure { index, fault, detail: None })?;
+            out.push(p);
+        }
+        Ok(())
+    }
+
+    fn advance_pending(&mut self) -> Result<(), String> {
+        self.advance_with(&mut |_, _| {});
+        Ok(())
+    }
+
+    fn step_state(&mut self) -> Result<StepState, String> {
+        let fields = self.scheme.fields.iter().filter(|d| d.checkpointed()).map(|d| (d.name, self.by_id(d.name)));
+        Ok(StepState { fields: fields.collect() })
+    }
+
+    fn profile(&self) -> Option<Vec<(String, f64)>> {
+        let t = self.timers.as_ref()?;
+        let steps = t.steps.max(1) as f64;
+        Some(t.seconds.iter().map(|(n, s)| (n.to_string(), s / steps)).collect())
+    }
+
+    fn profile_on(&mut self) {
+        self.timers.get_or_insert_with(Timers::default);
+    }
+
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        Some(self)
+    }
+
+    fn snapshot(&mut self) -> Result<ParticleSnapshot, String> {
+        let fields: Vec<_> = snapshot_fields(self.scheme.fields).into_iter().map(|n| (n, self.by_id(n))).collect();
+        Ok(ParticleSnapshot::from_fields(&fields))
+    }
+}

@@ -1,0 +1,48 @@
+//! Twin of `grid_count.wgsl`: the cell of each particle and the cell histogram.
+
+use super::neighbours::cell_coords;
+use super::{Domain, GpuForm, PassDef, TwinArgs, entry, read, write};
+use crate::dim::Vector;
+use crate::faults::Fault;
+use crate::params::SimParams;
+
+pub const PASS: PassDef = PassDef {
+    name: "grid_count",
+    wgsl: include_str!("grid_count.wgsl"),
+    defines: "",
+    bindings: &[read("pos"), read("id"), write("cell"), write("cell_count"), write("faults")],
+    entries: &[entry("grid_count", Domain::Particles)],
+    form: GpuForm::Particle,
+    twin,
+};
+
+fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
+    let mut cell = a.arrays.take::<u32>("cell");
+    let mut count = a.arrays.take::<u32>("cell_count");
+    let r = grid_count(a.params, a.arrays.get("pos"), a.arrays.get("id"), &mut cell, &mut count);
+    a.arrays.put("cell", cell);
+    a.arrays.put("cell_count", count);
+    r
+}
+
+/// Writes `cell[i]` for every particle and adds it to `count` (zeroed before, by the step's
+/// `clear`). A particle outside the grid (it left the tank, or its position is not finite) is
+/// counted in cell 0, so that later passes stay in bounds, and reported: the largest id among
+/// them, as the shader's atomicMax reports it.
+pub fn grid_count(p: &SimParams, pos: &[Vector], id: &[u32], cell: &mut [u32], count: &mut [u32]) -> Result<(), Fault> {
+    let mut outside: Option<Fault> = None;
+    for (i, (c, q)) in cell.iter_mut().zip(pos).enumerate() {
+        let k = match cell_coords(p, *q) {
+            Some((cx, cy)) => cy * p.grid_nx + cx,
+            None => {
+                if outside.is_none_or(|o| (id[i] as usize) > o.id()) {
+                    outside = Some(Fault::OutsideGrid { id: id[i] as usize, x: q.x, y: q.y });
+                }
+                0
+            }
+        };
+        *c = k;
+        count[k as usize] += 1;
+    }
+    outside.map_or(Ok(()), Err)
+}

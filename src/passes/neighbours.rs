@@ -1,0 +1,206 @@
+//! The neighbour walk, written once (twin of `neighbours.wgsl`), and the two ways the CPU feeds
+//! a pass body with neighbours.
+//!
+//! The walk visits the 3×3 block of grid cells around a point row by row (bottom to top); within
+//! a row the three cells are contiguous in cell order, so each row is one range of the
+//! cell-ordered particle arrays. A pass body sees each neighbour j with r² < (2h)² as a `Pair`
+//! and is written once, against `Neighbours`:
+//!
+//! - `GridFeed` walks the grid for every particle (what the shaders do);
+//! - `ListFeed` replays neighbour lists recorded by the step's first walk (`ListRecorder`,
+//!   used by `density`), the CPU backend's fast path. It yields the same pairs in the same order
+//!   with the same W and (dW/dr)/r (the same functions of the same r), so every sum keeps its
+//!   bits; `tests/determinism.rs` asserts it.
+
+use crate::dim::{Vector, norm2};
+use crate::kernel::CubicSpline;
+use crate::params::SimParams;
+
+/// Cell coordinates of a point, or None when it lies outside the grid.
+#[inline(always)]
+pub fn cell_coords(p: &SimParams, x: Vector) -> Option<(u32, u32)> {
+    let cx = ((x.x - p.grid_origin_x) * p.inv_cell).floor();
+    let cy = ((x.y - p.grid_origin_y) * p.inv_cell).floor();
+    // NaN fails both comparisons and so counts as outside.
+    if cx >= 0.0 && cy >= 0.0 && cx < p.grid_nx as f32 && cy < p.grid_ny as f32 {
+        Some((cx as u32, cy as u32))
+    } else {
+        None
+    }
+}
+
+/// Calls `f(j)` for every particle j in the 3×3 cells around (cx, cy), in walk order.
+#[inline(always)]
+pub fn for_each_in_block(p: &SimParams, cell_start: &[u32], cx: u32, cy: u32, mut f: impl FnMut(usize)) {
+    let x0 = cx.saturating_sub(1);
+    let x1 = (cx + 1).min(p.grid_nx - 1);
+    let y0 = cy.saturating_sub(1);
+    let y1 = (cy + 1).min(p.grid_ny - 1);
+    for row in y0..=y1 {
+        let first = (row * p.grid_nx + x0) as usize;
+        let last = (row * p.grid_nx + x1) as usize;
+        for j in cell_start[first]..cell_start[last + 1] {
+            f(j as usize);
+        }
+    }
+}
+
+/// A neighbour j of particle i within the support: x_ij = xᵢ − xⱼ, r², W and (dW/dr)/r.
+#[derive(Clone, Copy, Debug)]
+pub struct Pair {
+    pub j: usize,
+    pub d: Vector,
+    pub r2: f32,
+    pub w: f32,
+    pub g: f32,
+}
+
+/// What a pass body walks: the neighbours of particle i (at xᵢ) within the support, in walk order.
+pub trait Neighbours {
+    fn visit(&mut self, i: usize, xi: Vector, f: impl FnMut(Pair));
+}
+
+/// The grid walk, as the shaders do it.
+#[derive(Clone, Copy)]
+pub struct GridFeed<'a> {
+    pub p: &'a SimParams,
+    pub kernel: CubicSpline,
+    pub cell_start: &'a [u32],
+    pub pos: &'a [Vector],
+}
+
+impl<'a> GridFeed<'a> {
+    pub fn new(p: &'a SimParams, cell_start: &'a [u32], pos: &'a [Vector]) -> Self {
+        GridFeed { p, kernel: p.kernel(), cell_start, pos }
+    }
+}
+
+impl Neighbours for GridFeed<'_> {
+    #[inline(always)]
+    fn visit(&mut self, _i: usize, xi: Vector, mut f: impl FnMut(Pair)) {
+        let (cx, cy) = cell_coords(self.p, xi).expect("binned by grid_count");
+        for_each_in_block(self.p, self.cell_start, cx, cy, |j| {
+            let d = xi - self.pos[j];
+            let r2 = norm2(d);
+            if r2 < self.p.support2 {
+                let r = r2.sqrt();
+                f(Pair { j, d, r2, w: self.kernel.w(r), g: self.kernel.grad_w_over_r(r) });
+            }
+        });
+    }
+}
+
+/// Particles per block of neighbour lists (one rayon task each when recording).
+pub const BLOCK: usize = 256;
+
+#[derive(Clone, Debug, Default)]
+pub struct ListBlock {
+    /// offsets[k]..offsets[k+1]: the neighbours of particle k of the block
+    offsets: Vec<u32>,
+    j: Vec<u32>,
+    w: Vec<f32>,
+    g: Vec<f32>,
+}
+
+/// Neighbour lists of every particle in blocks of `BLOCK`, whose storage is reused from step to
+/// step, so a step allocates nothing once the lists have reached their working size.
+#[derive(Clone, Debug, Default)]
+pub struct NeighbourLists {
+    pub blocks: Vec<ListBlock>,
+    /// mⱼ/ρⱼ of the summed densities, once per particle (the twin divides per pair: same bits).
+    pub vol: Vec<f32>,
+}
+
+impl NeighbourLists {
+    /// One block per `BLOCK` particles, each emptied.
+    pub fn reset(&mut self, n: usize) -> &mut [ListBlock] {
+        self.blocks.resize_with(n.div_ceil(BLOCK), ListBlock::default);
+        &mut self.blocks
+    }
+
+    /// Total neighbour entries (for the mean neighbour count).
+    pub fn entries(&self) -> usize {
+        self.blocks.iter().map(|b| b.j.len()).sum()
+    }
+}
+
+impl ListBlock {
+    pub fn clear(&mut self) {
+        self.offsets.clear();
+        self.j.clear();
+        self.w.clear();
+        self.g.clear();
+        self.offsets.push(0);
+    }
+}
+
+/// The grid walk that also appends every pair to the block's lists (particles of a block in
+/// order, one `visit` each).
+pub struct ListRecorder<'a, 'b> {
+    pub grid: GridFeed<'a>,
+    pub block: &'b mut ListBlock,
+}
+
+impl Neighbours for ListRecorder<'_, '_> {
+    #[inline(always)]
+    fn visit(&mut self, _i: usize, xi: Vector, mut f: impl FnMut(Pair)) {
+        let blk = &mut *self.block;
+        self.grid.visit(0, xi, |q| {
+            blk.j.push(q.j as u32);
+            blk.w.push(q.w);
+            blk.g.push(q.g);
+            f(q);
+        });
+        blk.offsets.push(blk.j.len() as u32);
+    }
+}
+
+/// Runs `body(i, neighbours)` for every particle in parallel, writing `out[i]`: the driver of
+/// every pass body that walks with a copyable feed (the grid, or the recorded lists).
+#[inline(always)]
+pub fn for_each_particle<T: Send, N: Neighbours + Copy + Sync>(
+    out: &mut [T],
+    near: N,
+    body: impl Fn(usize, &mut N) -> T + Sync,
+) {
+    use rayon::prelude::*;
+    out.par_iter_mut().enumerate().for_each(|(i, o)| {
+        let mut n = near;
+        *o = body(i, &mut n);
+    });
+}
+
+/// As `for_each_particle`, for a body with two outputs.
+#[inline(always)]
+pub fn for_each_particle2<A: Send, B: Send, N: Neighbours + Copy + Sync>(
+    out_a: &mut [A],
+    out_b: &mut [B],
+    near: N,
+    body: impl Fn(usize, &mut N) -> (A, B) + Sync,
+) {
+    use rayon::prelude::*;
+    out_a.par_iter_mut().zip(out_b.par_iter_mut()).enumerate().for_each(|(i, (a, b))| {
+        let mut n = near;
+        (*a, *b) = body(i, &mut n);
+    });
+}
+
+/// The recorded lists, replayed.
+#[derive(Clone, Copy)]
+pub struct ListFeed<'a> {
+    pub lists: &'a NeighbourLists,
+    pub pos: &'a [Vector],
+}
+
+impl Neighbours for ListFeed<'_> {
+    #[inline(always)]
+    fn visit(&mut self, i: usize, xi: Vector, mut f: impl FnMut(Pair)) {
+        let blk = &self.lists.blocks[i / BLOCK];
+        let k = i % BLOCK;
+        for e in blk.offsets[k] as usize..blk.offsets[k + 1] as usize {
+            let j = blk.j[e] as usize;
+            let d = xi - self.pos[j];
+            f(Pair { j, d, r2: norm2(d), w: blk.w[e], g: blk.g[e] });
+        }
+    }
+}
