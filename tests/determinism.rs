@@ -1,11 +1,12 @@
 //! The CPU backend gives bit-identical state whatever the thread count.
 
+use sloshsph::dim::{Vector, vector};
 use sloshsph::simulation::Simulation;
 
 mod common;
 
 /// Positions, velocities (vₙ) and densities by id, and every step's wall-pressure probes.
-type Outcome = (Vec<[f32; 2]>, Vec<[f32; 2]>, Vec<f32>, Vec<f32>);
+type Outcome = (Vec<Vector>, Vec<Vector>, Vec<f32>, Vec<f32>);
 
 fn run(threads: usize, steps: u64) -> Outcome {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
@@ -21,7 +22,7 @@ fn run(threads: usize, steps: u64) -> Outcome {
     })
 }
 
-fn bits2(v: &[[f32; 2]]) -> Vec<u64> {
+fn bits2(v: &[Vector]) -> Vec<u64> {
     v.iter().map(|a| ((a[0].to_bits() as u64) << 32) | a[1].to_bits() as u64).collect()
 }
 fn bits1(v: &[f32]) -> Vec<u32> {
@@ -42,32 +43,27 @@ fn one_and_two_threads_are_bit_identical_after_100_steps() {
 }
 
 /// The CPU backend's listed formulation (one grid walk, neighbour lists) gives the bits of the
-/// twins as written (three grid walks), step after step.
+/// twins as written (a grid walk per pass), step after step.
 #[test]
 fn listed_formulation_equals_the_twins() {
-    use sloshsph::cpu::{CpuMode, CpuSolver};
+    use sloshsph::engine::cpu::{CpuEngine, CpuMode};
     use sloshsph::setup::Setup;
     let case = common::paper(&["time.settling=0.05"]).case;
     let sim = Simulation::cpu(&case);
     let setup = Setup::from_case(&case);
     let mk = |mode| {
-        let mut s = CpuSolver::new(sim.params, setup.pos.clone(), setup.vel.clone(), setup.kind.clone());
+        let mut s = CpuEngine::from_particles(sim.params, setup.pos.clone(), setup.vel.clone(), setup.kind.clone());
         s.mode = mode;
         s
     };
     let (mut a, mut b) = (mk(CpuMode::Twin), mk(CpuMode::Listed));
     for k in 0..150 {
         let t = k as f64 * case.dt();
-        let body = [sim.forcing.a_x(t) as f32, -sloshsph::excitation::gravity(&case, t) as f32];
+        let body = vector(sim.forcing.a_x(t) as f32, -sloshsph::excitation::gravity(&case, t) as f32);
         a.compute(body).unwrap();
         b.compute(body).unwrap();
-        assert_eq!(bits1(&a.state.rho_sum), bits1(&b.state.rho_sum), "density, step {k}");
-        assert_eq!(bits1(&a.state.rho), bits1(&b.state.rho), "reset density, step {k}");
-        let sa: Vec<f32> = a.state.stress.iter().flatten().copied().collect();
-        let sb: Vec<f32> = b.state.stress.iter().flatten().copied().collect();
-        assert_eq!(bits1(&sa), bits1(&sb), "stress, step {k}");
-        assert_eq!(bits2(&a.state.acc), bits2(&b.state.acc), "acceleration, step {k}");
-        a.advance();
-        b.advance();
+        for f in ["rho_sum", "rho", "stress", "acc"] {
+            assert_eq!(a.arrays.array(f).bytes(), b.arrays.array(f).bytes(), "{f}, step {k}");
+        }
     }
 }

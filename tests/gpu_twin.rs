@@ -1,14 +1,20 @@
 //! The GPU passes against their CPU twins on a software adapter (lavapipe): bit for bit.
 //! Needs a software or hardware Vulkan/GL adapter (`.ci/run` installs mesa-vulkan-drivers).
 
-use sloshsph::backend::{Backend, CpuBackend};
 use sloshsph::case::Case;
-use sloshsph::cpu::{CpuMode, CpuSolver, StepProbes, grid_scan};
-use sloshsph::gpu::context::{GpuContext, open};
-use sloshsph::gpu::pipelines::scan_pass;
-use sloshsph::gpu::scan::GpuScan;
-use sloshsph::gpu::{DEFAULT_WORKGROUP, GpuSolver, PassArrays};
-use sloshsph::params::{GridGeometry, KIND_FLUID, KIND_WALL, SimParams};
+use sloshsph::dim::{Vector, vector};
+use sloshsph::engine::backend::Backend;
+use sloshsph::engine::cpu::{CpuEngine, CpuMode};
+use sloshsph::engine::gpu::context::{GpuContext, open};
+use sloshsph::engine::gpu::pipelines::Pass;
+use sloshsph::engine::gpu::scan::GpuScan;
+use sloshsph::engine::gpu::{DEFAULT_WORKGROUP, GpuEngine, decode_order};
+use sloshsph::fields::{Array, StepState};
+use sloshsph::params::{GridGeometry, KIND_FLUID, KIND_WALL, ProbeLayout, SimParams};
+use sloshsph::passes::grid_scan::grid_scan;
+use sloshsph::passes::probes::{REDUCE, StepProbes, kinetic_energy_partials};
+use sloshsph::schemes::ono2007::SCHEME;
+use sloshsph::schemes::recording::Op;
 use sloshsph::simulation::{BackendChoice, Simulation};
 use std::sync::OnceLock;
 
@@ -32,8 +38,8 @@ impl Lcg {
     }
 }
 
-/// Parameters, positions, velocities, kinds and watched ids of a random particle set.
-type Particles = (SimParams, Vec<[f32; 2]>, Vec<[f32; 2]>, Vec<u32>, Vec<u32>);
+/// Parameters, the step state (id order) and watched ids of a random particle set.
+type Particles = (SimParams, StepState, Vec<u32>);
 
 /// `n` particles at random in a box with random velocities, every fifth one a wall particle.
 fn random_particles(n: usize, seed: u64) -> Particles {
@@ -42,16 +48,14 @@ fn random_particles(n: usize, seed: u64) -> Particles {
     // Side so that the mean spacing is about dx.
     let side = (n as f32).sqrt() * dx;
     let mut r = Lcg(seed);
-    let pos: Vec<[f32; 2]> = (0..n).map(|_| [0.1 + side * r.next(), 0.1 + side * r.next()]).collect();
+    let pos: Vec<Vector> = (0..n).map(|_| vector(0.1 + side * r.next(), 0.1 + side * r.next())).collect();
     let kind: Vec<u32> = (0..n).map(|i| if i % 5 == 4 { KIND_WALL } else { KIND_FLUID }).collect();
-    let vel: Vec<[f32; 2]> =
-        (0..n).map(|i| if kind[i] == KIND_WALL { [0.0, 0.0] } else { [r.next() - 0.5, r.next() - 0.5] }).collect();
+    let vel: Vec<Vector> =
+        (0..n).map(|i| if kind[i] == KIND_WALL { Vector::ZERO } else { vector(r.next() - 0.5, r.next() - 0.5) }).collect();
     let grid = GridGeometry::covering([0.0, 0.0], [side as f64 + 0.3, side as f64 + 0.3], 2.0 * case.h());
-    let mut p = SimParams::new(&case, &grid, n);
     let watched: Vec<u32> = (0..n as u32).filter(|i| i % 5 == 4).take(40).collect();
-    p.n_watched = watched.len() as u32;
-    p.n_columns = 9;
-    p.inv_column_width = 9.0 / side;
+    let layout = ProbeLayout { watched: watched.len() as u32, columns: 9, column_width: side as f64 / 9.0 };
+    let mut p = SimParams::new(&case, &grid, n, layout);
     // Random overlaps give huge pressures: a small step keeps every particle in the box.
     p.dt = 1e-6;
     // Random overlaps give densities far outside any physical band: no blow-up detection here.
@@ -59,59 +63,97 @@ fn random_particles(n: usize, seed: u64) -> Particles {
     p.density_max = f32::MAX;
     // Keep the negative pressures: exercise both branches of the EOS.
     p.clamp_negative = 0;
-    (p, pos, vel, kind, watched)
-}
-
-fn cpu_arrays(s: &CpuSolver) -> PassArrays {
-    let st = &s.state;
-    PassArrays {
-        pos: st.pos.clone(),
-        vel: st.vel.clone(),
-        vpred: st.vpred.clone(),
-        kind: st.kind.clone(),
-        id: st.id.clone(),
-        cell: st.cell.clone(),
-        cell_count: st.cell_count.clone(),
-        cell_start: st.cell_start.clone(),
-        sorted: st.sorted.clone(),
-        index_of_id: st.index_of_id.clone(),
-        rho_sum: st.rho_sum.clone(),
-        rho: st.rho.clone(),
-        stress: st.stress.clone(),
-        acc: st.acc.clone(),
-        energy_partials: sloshsph::cpu::probes::kinetic_energy_partials(&st.vpred, &st.kind).to_vec(),
-    }
+    let fields = vec![
+        ("pos", Array::Vector(pos)),
+        ("vel", Array::Vector(vel.clone())),
+        ("vpred", Array::Vector(vel)),
+        ("kind", Array::U32(kind)),
+    ];
+    (p, StepState { fields }, watched)
 }
 
 fn bits<T: bytemuck::Pod>(v: &[T]) -> Vec<u32> {
     bytemuck::cast_slice::<T, u32>(v).to_vec()
 }
 
-/// Compares every array, naming the first pass whose output differs.
-fn assert_same(gpu: &PassArrays, cpu: &PassArrays, when: &str) {
-    let checks: [(&str, Vec<u32>, Vec<u32>); 15] = [
-        ("grid_count (cell)", bits(&gpu.cell), bits(&cpu.cell)),
-        ("grid_count (histogram)", bits(&gpu.cell_count), bits(&cpu.cell_count)),
-        ("grid_scan", bits(&gpu.cell_start), bits(&cpu.cell_start)),
-        ("grid_scatter + cell_sort", bits(&gpu.sorted), bits(&cpu.sorted)),
-        ("reorder (id)", bits(&gpu.id), bits(&cpu.id)),
-        ("reorder (kind)", bits(&gpu.kind), bits(&cpu.kind)),
-        ("reorder (index_of_id)", bits(&gpu.index_of_id), bits(&cpu.index_of_id)),
-        ("reorder / leapfrog (pos)", bits(&gpu.pos), bits(&cpu.pos)),
-        ("reorder / leapfrog (vel)", bits(&gpu.vel), bits(&cpu.vel)),
-        ("reorder / leapfrog (vpred)", bits(&gpu.vpred), bits(&cpu.vpred)),
-        ("density", bits(&gpu.rho_sum), bits(&cpu.rho_sum)),
-        ("surface_eos_strain (rho)", bits(&gpu.rho), bits(&cpu.rho)),
-        ("surface_eos_strain (stress)", bits(&gpu.stress), bits(&cpu.stress)),
-        ("force", bits(&gpu.acc), bits(&cpu.acc)),
-        ("probes (energy partial sums)", bits(&gpu.energy_partials), bits(&cpu.energy_partials)),
-    ];
-    for (pass, g, c) in checks {
-        assert_eq!(g.len(), c.len(), "{when}: {pass}: lengths");
-        if let Some(k) = g.iter().zip(&c).position(|(a, b)| a != b) {
-            panic!("{when}: {pass} differs first at element {k} of {}: gpu {:#x} cpu {:#x}", g.len(), g[k], c[k]);
+/// The bytes of every field an op wrote that the CPU engine holds, after that op.
+type Written = Vec<(String, &'static str, Vec<u8>)>;
+
+fn cpu_step(cpu: &mut CpuEngine, body: Vector) -> (Written, StepProbes) {
+    let mut log = Vec::new();
+    let mut probes = StepProbes::default();
+    cpu.step_observed(body, &mut probes, &mut |op, arrays| {
+        for f in op.writes() {
+            if arrays.decls.iter().any(|d| d.name == f && d.on_cpu()) {
+                log.push((op.label(), f, arrays.array(f).bytes().to_vec()));
+            }
         }
-    }
+    })
+    .expect("the twins run");
+    (log, probes)
+}
+
+/// The cell-sorted order is fixed only after `cell_sort`: after `grid_scatter` compare each
+/// cell's slots as a set (the GPU's atomics fill a cell in any order).
+fn per_cell_sets(sorted: &[u8], start: &[u32]) -> Vec<Vec<u32>> {
+    let s: Vec<u32> = bytemuck::pod_collect_to_vec(sorted);
+    (0..start.len() - 1)
+        .map(|c| {
+            let mut seg = s[start[c] as usize..start[c + 1] as usize].to_vec();
+            seg.sort();
+            seg
+        })
+        .collect()
+}
+
+/// One step on both engines, op by op: after every dispatch, every field the op wrote has the
+/// CPU twin's bits. Then the probe outputs of the step.
+fn assert_step_matches(gpu: &mut GpuEngine, cpu: &mut CpuEngine, body: Vector, when: &str) {
+    let (cpu_log, probes) = cpu_step(cpu, body);
+    let mut k = 0;
+    let mut start = Vec::new();
+    let mut batch_out: Vec<(&str, Vec<u8>)> = Vec::new();
+    gpu.step_observed(body, &mut |op: &Op, read: &dyn Fn(&str) -> Vec<u8>| {
+        for f in op.writes() {
+            if !SCHEME.fields.iter().any(|d| d.name == f && d.on_cpu()) {
+                batch_out.push((f, read(f)));
+                continue;
+            }
+            let (label, field, want) = &cpu_log[k];
+            k += 1;
+            assert_eq!((label.as_str(), *field), (op.label().as_str(), f), "{when}: the engines ran different ops");
+            let got = read(f);
+            if f == "cell_start" {
+                start = bytemuck::pod_collect_to_vec(&got);
+            }
+            if label == "grid_scatter" && f == "sorted" {
+                assert_eq!(per_cell_sets(&got, &start), per_cell_sets(want, &start), "{when}: grid_scatter (sorted)");
+                continue;
+            }
+            let (g, c): (Vec<u32>, Vec<u32>) = (bytemuck::pod_collect_to_vec(&got), bytemuck::pod_collect_to_vec(want));
+            if let Some(e) = g.iter().zip(&c).position(|(a, b)| a != b) {
+                panic!("{when}: {label} wrote {f} differently, first at word {e} of {}: gpu {:#x} cpu {:#x}", g.len(), g[e], c[e]);
+            }
+            assert_eq!(g.len(), c.len(), "{when}: {label}: {f}: lengths");
+        }
+    })
+    .expect("the device answers");
+    assert_eq!(k, cpu_log.len(), "{when}: every op of the CPU step was compared");
+    assert_probe_outputs(&batch_out, &probes, cpu, when);
+}
+
+/// The GPU's probe buffers (slot 0) against the CPU's probes of the same step.
+fn assert_probe_outputs(out: &[(&str, Vec<u8>)], probes: &StepProbes, cpu: &CpuEngine, when: &str) {
+    let get = |n: &str| -> &Vec<u8> { &out.iter().rev().find(|(k, _)| *k == n).expect("a probe output").1 };
+    let wall: Vec<f32> = bytemuck::pod_collect_to_vec(get("wall_p"));
+    assert_eq!(bits(&wall[..probes.wall_pressure.len()]), bits(&probes.wall_pressure), "{when}: probes (walls)");
+    let cols: Vec<u32> = bytemuck::pod_collect_to_vec(get("columns"));
+    let tops: Vec<f32> = cols[..probes.column_top.len()].iter().map(|&c| decode_order(c)).collect();
+    assert_eq!(bits(&tops), bits(&probes.column_top), "{when}: probes (columns)");
+    let energy: Vec<f32> = bytemuck::pod_collect_to_vec(get("energy"));
+    let partials = kinetic_energy_partials(cpu.field("vpred"), cpu.field("kind"));
+    assert_eq!(bits(&energy[..REDUCE]), bits(&partials), "{when}: probes (energy partial sums)");
+    assert_eq!(energy[REDUCE].to_bits(), (probes.kinetic_energy as f32).to_bits(), "{when}: probes (energy)");
 }
 
 fn assert_same_probes(g: &[StepProbes], c: &[StepProbes], when: &str) {
@@ -123,33 +165,38 @@ fn assert_same_probes(g: &[StepProbes], c: &[StepProbes], when: &str) {
     }
 }
 
-/// Every pass on random input, one step and then four more (leap-frog included).
+/// The generic per-dispatch test: every op of the recording on random input, five steps
+/// (leap-frog included), at two particle counts and two workgroup sizes.
 #[test]
-fn each_pass_matches_its_cpu_twin_on_random_input() {
-    // Two particle counts, and two workgroup sizes: the results must not depend on either.
+fn each_dispatch_matches_its_cpu_twin_on_random_input() {
     for (n, seed, wg) in [(3000usize, 1u64, DEFAULT_WORKGROUP), (777, 2, 64)] {
-        let (p, pos, vel, kind, watched) = random_particles(n, seed);
-        let mut gpu = GpuSolver::new(device(), p, &pos, &vel, &kind, &watched, 8, wg);
-        // The twins as written (the CPU backend's listed formulation is checked against them in
-        // tests/determinism.rs).
-        let mut twin = CpuSolver::new(p, pos.clone(), vel.clone(), kind.clone());
-        twin.mode = CpuMode::Twin;
-        let mut cpu = CpuBackend::new(twin, watched.clone());
-        let bodies = [[0.3f32, -9.8f32]];
-        let (mut pg, mut pc) = (vec![], vec![]);
-        gpu.compute_steps(&bodies, &mut pg).unwrap();
-        cpu.compute_steps(&bodies, &mut pc).unwrap();
-        assert_same(&gpu.pass_arrays(), &cpu_arrays(&cpu.solver), &format!("n = {n}, first step"));
-        assert_same_probes(&pg, &pc, "first step");
-        let bodies = [[0.1f32, -9.8f32], [-0.2, -9.8], [0.0, -9.8], [0.4, -9.8]];
-        gpu.compute_steps(&bodies, &mut pg).unwrap();
-        cpu.compute_steps(&bodies, &mut pc).unwrap();
-        assert_same(&gpu.pass_arrays(), &cpu_arrays(&cpu.solver), &format!("n = {n}, after 5 steps"));
-        assert_same_probes(&pg, &pc, "5 steps");
+        let (p, state, watched) = random_particles(n, seed);
+        let mut gpu = GpuEngine::new(device(), SCHEME, p, &state, &watched, 8, wg, 0);
+        // The twins as the shaders walk (the listed fast path is checked in tests/determinism.rs).
+        let mut cpu = CpuEngine::new(SCHEME, p, &state, &watched, true);
+        cpu.mode = CpuMode::Twin;
+        for (k, b) in [[0.3f32, -9.8], [0.1, -9.8], [-0.2, -9.8], [0.0, -9.8], [0.4, -9.8]].iter().enumerate() {
+            assert_step_matches(&mut gpu, &mut cpu, vector(b[0], b[1]), &format!("n = {n}, step {k}"));
+        }
     }
 }
 
-fn run_paper(choice: &BackendChoice, steps: usize) -> (Vec<StepProbes>, sloshsph::backend::ParticleSnapshot) {
+/// The same test after batches: the batched encoding and the op-by-op one agree.
+#[test]
+fn batched_steps_equal_op_by_op_steps() {
+    let (p, state, watched) = random_particles(1000, 3);
+    let mut gpu = GpuEngine::new(device(), SCHEME, p, &state, &watched, 8, DEFAULT_WORKGROUP, 0);
+    let mut cpu = CpuEngine::new(SCHEME, p, &state, &watched, true);
+    let bodies: Vec<Vector> = (0..7).map(|k| vector(0.05 * k as f32, -9.8)).collect();
+    let (mut pg, mut pc) = (vec![], vec![]);
+    gpu.compute_steps(&bodies, &mut pg).unwrap();
+    cpu.compute_steps(&bodies, &mut pc).unwrap();
+    assert_same_probes(&pg, &pc, "batch of 7");
+    assert_step_matches(&mut gpu, &mut cpu, vector(0.1, -9.8), "after a batch");
+    assert_eq!(gpu.snapshot().unwrap(), cpu.snapshot().unwrap());
+}
+
+fn run_paper(choice: &BackendChoice, steps: usize) -> (Vec<StepProbes>, sloshsph::engine::backend::ParticleSnapshot) {
     let case: Case = common::paper(&["time.settling=0.3"]).case;
     let mut sim = Simulation::new(&case, choice).unwrap();
     let mut probes = vec![];
@@ -181,7 +228,7 @@ fn paper_case_500_steps_gpu_equals_cpu_and_gpu_runs_repeat() {
 fn scan_matches_at_awkward_sizes() {
     let ctx = device();
     let d = &ctx.device;
-    let pass = scan_pass(d);
+    let pass = Pass::new(d, &sloshsph::passes::grid_scan::PASS, DEFAULT_WORKGROUP);
     let mut r = Lcg(9);
     for n in [1u32, 255, 256, 257, 65_537, 1_000_003] {
         let input: Vec<u32> = (0..n).map(|_| (r.next() * 7.0) as u32).collect();
@@ -221,24 +268,20 @@ fn scan_matches_at_awkward_sizes() {
         read.slice(..).map_async(wgpu::MapMode::Read, |r| r.unwrap());
         d.poll(wgpu::PollType::wait_indefinitely()).unwrap();
         let got: Vec<u32> = bytemuck::cast_slice(&read.slice(..).get_mapped_range().unwrap()).to_vec();
-        // The twin scans n − 1 counts into n starts (its last entry is the total).
         let mut want = vec![0u32; n as usize];
-        grid_scan(&input[..n as usize - 1], &mut want);
+        grid_scan(&input, &mut want);
         assert_eq!(got, want, "n = {n}");
     }
 }
 
-/// The whole grid sort (count, scan, scatter, cell sort, reorder) at awkward particle counts.
+/// The whole grid sort (count, scan, scatter, cell sort, gathers) at awkward particle counts.
 #[test]
 fn grid_sort_matches_at_awkward_sizes() {
     for n in [1usize, 255, 256, 257, 65_537] {
-        let (p, pos, vel, kind, watched) = random_particles(n, n as u64);
-        let mut gpu = GpuSolver::new(device(), p, &pos, &vel, &kind, &watched, 1, DEFAULT_WORKGROUP);
-        let mut cpu = CpuBackend::new(CpuSolver::new(p, pos.clone(), vel.clone(), kind.clone()), watched.clone());
-        let (mut a, mut b) = (vec![], vec![]);
-        gpu.compute_steps(&[[0.0, -9.8]], &mut a).unwrap();
-        cpu.compute_steps(&[[0.0, -9.8]], &mut b).unwrap();
-        assert_same(&gpu.pass_arrays(), &cpu_arrays(&cpu.solver), &format!("n = {n}"));
+        let (p, state, watched) = random_particles(n, n as u64);
+        let mut gpu = GpuEngine::new(device(), SCHEME, p, &state, &watched, 1, DEFAULT_WORKGROUP, 0);
+        let mut cpu = CpuEngine::new(SCHEME, p, &state, &watched, true);
+        assert_step_matches(&mut gpu, &mut cpu, vector(0.0, -9.8), &format!("n = {n}"));
     }
 }
 
@@ -320,13 +363,13 @@ fn both_backends_detect_the_same_blow_up() {
 #[test]
 fn a_lost_device_is_an_error_not_a_panic() {
     let ctx = open(Some("vulkan"), false, 64 << 20, false).expect("a Vulkan adapter");
-    let (p, pos, vel, kind, watched) = random_particles(500, 5);
-    let mut gpu = GpuSolver::new(ctx, p, &pos, &vel, &kind, &watched, 4, DEFAULT_WORKGROUP);
+    let (p, state, watched) = random_particles(500, 5);
+    let mut gpu = GpuEngine::new(ctx, SCHEME, p, &state, &watched, 4, DEFAULT_WORKGROUP, 0);
     let mut out = vec![];
-    gpu.compute_steps(&[[0.0, -9.8]], &mut out).unwrap();
+    gpu.compute_steps(&[vector(0.0, -9.8)], &mut out).unwrap();
     gpu.device().destroy();
-    let e = gpu.compute_steps(&[[0.0, -9.8], [0.0, -9.8]], &mut out).unwrap_err();
-    assert_eq!(e.fault, sloshsph::cpu::Fault::Device);
+    let e = gpu.compute_steps(&[vector(0.0, -9.8), vector(0.0, -9.8)], &mut out).unwrap_err();
+    assert_eq!(e.fault, sloshsph::faults::Fault::Device);
     assert!(e.detail.is_some());
     assert!(gpu.snapshot().is_err());
     let msg =

@@ -1,8 +1,13 @@
 //! The counting-sort grid finds exactly the neighbours a brute-force search finds.
 
-use sloshsph::cpu::neighbours::{cell_coords, for_each_in_block};
-use sloshsph::cpu::{cell_sort, grid_count, grid_scan, grid_scatter, reorder};
-use sloshsph::params::{GridGeometry, SimParams};
+use sloshsph::dim::{Vector, vector};
+use sloshsph::params::{GridGeometry, ProbeLayout, SimParams};
+use sloshsph::passes::cell_sort::cell_sort;
+use sloshsph::passes::gather::gather;
+use sloshsph::passes::grid_count::grid_count;
+use sloshsph::passes::grid_scan::grid_scan;
+use sloshsph::passes::grid_scatter::grid_scatter;
+use sloshsph::passes::neighbours::{cell_coords, for_each_in_block};
 use std::collections::BTreeSet;
 
 mod common;
@@ -18,7 +23,7 @@ impl Lcg {
 
 fn params_for(grid: &GridGeometry, n: usize, support: f32) -> SimParams {
     let case = common::paper(&[]).case;
-    let mut p = SimParams::new(&case, grid, n);
+    let mut p = SimParams::new(&case, grid, n, ProbeLayout { watched: 0, columns: 1, column_width: 1.0 });
     p.support2 = support * support;
     p
 }
@@ -28,20 +33,20 @@ fn grid_neighbours_equal_brute_force_including_cell_edges() {
     let support = 0.052f32;
     let grid = GridGeometry::covering([0.0, 0.0], [0.6, 0.4], support as f64);
     let mut rng = Lcg(7);
-    let mut pos: Vec<[f32; 2]> = (0..3000).map(|_| [0.6 * rng.next(), 0.4 * rng.next()]).collect();
+    let mut pos: Vec<Vector> = (0..3000).map(|_| vector(0.6 * rng.next(), 0.4 * rng.next())).collect();
     // Particles exactly on cell edges and corners, and pairs exactly one support apart.
     for i in 0..grid.nx {
         for j in 0..grid.ny {
-            pos.push([i as f32 * grid.cell, j as f32 * grid.cell]);
+            pos.push(vector(i as f32 * grid.cell, j as f32 * grid.cell));
         }
     }
-    pos.push([0.1, 0.1]);
-    pos.push([0.1 + support, 0.1]);
+    pos.push(vector(0.1, 0.1));
+    pos.push(vector(0.1 + support, 0.1));
     let n = pos.len();
     let p = params_for(&grid, n, support);
 
     let mut cell = vec![0; n];
-    let mut count = vec![0; grid.n_cells()];
+    let mut count = vec![0; grid.n_cells() + 1];
     let mut start = vec![0; grid.n_cells() + 1];
     let mut cursor = vec![0; grid.n_cells()];
     let mut sorted = vec![0; n];
@@ -50,10 +55,10 @@ fn grid_neighbours_equal_brute_force_including_cell_edges() {
     grid_scan(&count, &mut start);
     grid_scatter(&cell, &start, &mut cursor, &mut sorted);
     cell_sort(&start, &id, &mut sorted);
-    let mut cpos = vec![[0.0; 2]; n];
+    let mut cpos = vec![Vector::ZERO; n];
     let mut cid = vec![0; n];
-    reorder(&sorted, &pos, &mut cpos);
-    reorder(&sorted, &id, &mut cid);
+    gather(&sorted, &pos, &mut cpos);
+    gather(&sorted, &id, &mut cid);
 
     // Every cell's ids ascend.
     for c in 0..grid.n_cells() {
@@ -63,8 +68,8 @@ fn grid_neighbours_equal_brute_force_including_cell_edges() {
     let s2 = support * support;
     let mut pairs = 0usize;
     for k in 0..n {
-        let [x, y] = cpos[k];
-        let (cx, cy) = cell_coords(&p, x, y).unwrap();
+        let (x, y) = (cpos[k].x, cpos[k].y);
+        let (cx, cy) = cell_coords(&p, cpos[k]).unwrap();
         let mut via_grid = BTreeSet::new();
         for_each_in_block(&p, &start, cx, cy, |j| {
             let (dx, dy) = (x - cpos[j][0], y - cpos[j][1]);
@@ -90,16 +95,18 @@ fn particle_outside_the_grid_is_an_error() {
     let grid = GridGeometry::covering([0.0, 0.0], [0.5, 0.5], 0.052);
     let p = params_for(&grid, 3, 0.052);
     let mut cell = vec![0; 3];
-    let mut count = vec![0; grid.n_cells()];
     let id = [7u32, 5, 9];
     for bad in [[-1e-6f32, 0.2], [0.2, grid.ny as f32 * grid.cell + 1e-3], [f32::NAN, 0.1], [0.1, f32::INFINITY]] {
-        let pos = vec![[0.1, 0.1], bad, [0.2, 0.2]];
+        let mut count = vec![0; grid.n_cells() + 1];
+        let pos = vec![vector(0.1, 0.1), Vector::from_array(bad), vector(0.2, 0.2)];
         let e = grid_count(&p, &pos, &id, &mut cell, &mut count).unwrap_err();
-        assert_eq!(e.id, 5);
+        assert_eq!(e.id(), 5);
         // Counted in cell 0, so the histogram still holds every particle.
         assert_eq!(count.iter().sum::<u32>(), 3);
     }
     // Two outside: the larger id is reported (the GPU's atomicMax).
-    let e = grid_count(&p, &[[-1.0, 0.0], [0.1, 0.1], [9.0, 9.0]], &id, &mut cell, &mut count).unwrap_err();
-    assert_eq!(e.id, 9);
+    let mut count = vec![0; grid.n_cells() + 1];
+    let pos = [vector(-1.0, 0.0), vector(0.1, 0.1), vector(9.0, 9.0)];
+    let e = grid_count(&p, &pos, &id, &mut cell, &mut count).unwrap_err();
+    assert_eq!(e.id(), 9);
 }

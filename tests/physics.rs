@@ -1,14 +1,15 @@
 //! Physical checks against analytic values.
 
-use sloshsph::cpu::CpuSolver;
-use sloshsph::cpu::force::artificial_viscosity;
-use sloshsph::params::{GridGeometry, KIND_FLUID, SimParams};
+use sloshsph::dim::{Vector, vector};
+use sloshsph::engine::cpu::CpuEngine;
+use sloshsph::params::{GridGeometry, KIND_FLUID, ProbeLayout, SimParams};
+use sloshsph::passes::force::artificial_viscosity;
 use sloshsph::simulation::Simulation;
 
 mod common;
 
 /// After 2 s of gravity alone, SPH pressure against ρgh (h: depth below the SPH free surface)
-/// over all fluid particles has a regression slope within 0.97–1.03 (DESIGN.md / issue 2).
+/// over all fluid particles has a regression slope within 0.97–1.03 (docs/validation.md).
 #[test]
 fn hydrostatic_pressure_after_settling() {
     let case = common::paper(&["excitation.kind=none", "time.end=2.0"]).case;
@@ -78,21 +79,23 @@ fn hydrostatic_pressure_after_settling() {
     assert!(rms < 0.25 * rho_g_h, "RMS {rms}");
 }
 
-fn free_blob(v: impl Fn(usize) -> [f32; 2]) -> CpuSolver {
+const NO_PROBES: ProbeLayout = ProbeLayout { watched: 0, columns: 1, column_width: 1.0 };
+
+fn free_blob(v: impl Fn(usize) -> Vector) -> CpuEngine {
     let case = common::paper(&[]).case;
     let dx = 0.02f32;
     let mut pos = vec![];
     for j in 0..20 {
         for i in 0..20 {
-            pos.push([0.5 + (i as f32 + 0.5) * dx, 0.5 + (j as f32 + 0.5) * dx]);
+            pos.push(vector(0.5 + (i as f32 + 0.5) * dx, 0.5 + (j as f32 + 0.5) * dx));
         }
     }
     let n = pos.len();
-    let vel: Vec<[f32; 2]> = (0..n).map(v).collect();
+    let vel: Vec<Vector> = (0..n).map(v).collect();
     let grid = GridGeometry::covering([0.0, 0.0], [1.5, 1.5], 0.052);
-    let mut p = SimParams::new(&case, &grid, n);
+    let mut p = SimParams::new(&case, &grid, n, NO_PROBES);
     p.gravity = 0.0;
-    CpuSolver::new(p, pos, vel, vec![KIND_FLUID; n])
+    CpuEngine::from_particles(p, pos, vel, vec![KIND_FLUID; n])
 }
 
 /// No body force and no walls: Σ m v is conserved to round-off (all pair terms are antisymmetric).
@@ -103,13 +106,13 @@ fn momentum_is_conserved_without_body_force_or_walls() {
         seed = seed.wrapping_mul(1664525).wrapping_add(1013904223);
         (seed >> 8) as f32 / (1u32 << 24) as f32 - 0.5
     };
-    let vels: Vec<[f32; 2]> = (0..400).map(|_| [0.2 * rnd() + 0.05, 0.2 * rnd()]).collect();
+    let vels: Vec<Vector> = (0..400).map(|_| vector(0.2 * rnd() + 0.05, 0.2 * rnd())).collect();
     let mut s = free_blob(|i| vels[i]);
     let m = s.params.mass as f64;
-    let momentum = |s: &CpuSolver| {
+    let momentum = |s: &CpuEngine| {
         let mut p = [0.0f64; 2];
         let mut scale = 0.0;
-        for v in &s.state.vel {
+        for v in s.field::<Vector>("vel") {
             p[0] += m * v[0] as f64;
             p[1] += m * v[1] as f64;
             scale += m * ((v[0] * v[0] + v[1] * v[1]) as f64).sqrt();
@@ -119,8 +122,8 @@ fn momentum_is_conserved_without_body_force_or_walls() {
     let (p0, scale) = momentum(&s);
     let mut max_force = 0.0f64;
     for _ in 0..200 {
-        s.compute([0.0, 0.0]).unwrap();
-        for a in &s.state.acc {
+        s.compute(Vector::ZERO).unwrap();
+        for a in s.field::<Vector>("acc") {
             max_force = max_force.max((a[0].abs() + a[1].abs()) as f64);
         }
         s.advance();
@@ -140,7 +143,7 @@ fn momentum_is_conserved_without_body_force_or_walls() {
 fn artificial_viscosity_dissipates() {
     let case = common::paper(&[]).case;
     let grid = GridGeometry::covering([0.0, 0.0], [1.5, 1.5], 0.052);
-    let mut p = SimParams::new(&case, &grid, 2);
+    let mut p = SimParams::new(&case, &grid, 2, NO_PROBES);
     p.gravity = 0.0;
     let rho = 1000.0;
     let r2 = 0.02f32 * 0.02;
@@ -158,12 +161,14 @@ fn artificial_viscosity_dissipates() {
         p2.eos_b = 0.0;
         p2.viscosity = 0.0;
         p2.n_particles = 2;
-        CpuSolver::new(p2, vec![[0.7, 0.7], [0.72, 0.7]], vec![[0.5, 0.0], [-0.5, 0.0]], vec![KIND_FLUID; 2])
+        CpuEngine::from_particles(p2, vec![vector(0.7, 0.7), vector(0.72, 0.7)], vec![vector(0.5, 0.0), vector(-0.5, 0.0)], vec![KIND_FLUID; 2])
     };
-    let ke = |s: &CpuSolver| s.state.vel.iter().map(|v| (v[0] * v[0] + v[1] * v[1]) as f64).sum::<f64>();
+    let ke = |s: &CpuEngine| s.field::<Vector>("vel").iter().map(|v| (v[0] * v[0] + v[1] * v[1]) as f64).sum::<f64>();
     let ke0 = ke(&two);
-    two.compute([0.0, 0.0]).unwrap();
-    assert!(two.state.acc[0][0] < 0.0 && two.state.acc[1][0] > 0.0, "Π must decelerate the approach");
+    two.compute(Vector::ZERO).unwrap();
+    let acc = two.by_id("acc");
+    let sloshsph::fields::Array::Vector(acc) = acc else { panic!("acc is a vector field") };
+    assert!(acc[0].x < 0.0 && acc[1].x > 0.0, "Π must decelerate the approach");
     two.advance();
     assert!(ke(&two) < ke0);
 }

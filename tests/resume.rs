@@ -139,7 +139,7 @@ fn blow_up_leaves_the_last_good_state_to_resume_from() {
     );
     let (header, state) = sloshsph::checkpoint::read(&out.join("checkpoint.bin")).unwrap();
     assert_eq!(header.step, 385);
-    assert!(state.pos.iter().all(|p| p[0].is_finite() && p[1].is_finite()));
+    assert!(state.get::<sloshsph::dim::Vector>("pos").iter().all(|p| p.is_finite()));
     let o = sloshsph().args(["run", "--resume"]).arg(&out).args(["--set", "time.dt=1e-4"]).output().unwrap();
     assert_eq!(o.status.code(), Some(2));
     let o = sloshsph().args(["run", "--backend", "cpu", "--quiet", "--resume"]).arg(&out).output().unwrap();

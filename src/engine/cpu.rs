@@ -89,7 +89,32 @@ impl CpuEngine {
         }
     }
 
-    /// Runs ops in order, calling `seen(k, op, arrays)` after each (k counts from `first`).
+    /// The paper's scheme on bare particles (id order), no probes: for tests and diagnostics.
+    pub fn from_particles(params: SimParams, pos: Vec<Vector>, vel: Vec<Vector>, kind: Vec<u32>) -> Self {
+        let fields = vec![
+            ("pos", Array::Vector(pos)),
+            ("vel", Array::Vector(vel.clone())),
+            ("vpred", Array::Vector(vel)),
+            ("kind", Array::U32(kind)),
+        ];
+        Self::new(crate::schemes::ono2007::SCHEME, params, &StepState { fields }, &[], true)
+    }
+
+    /// Advances the pending step, then computes the next one at the new positions (no probes).
+    pub fn compute(&mut self, body: Vector) -> Result<(), Fault> {
+        self.advance_with(&mut |_, _| {});
+        let mut unused = StepProbes::default();
+        self.run(self.scheme.recording.compute, body, &mut unused, &mut |_, _| {})?;
+        self.pending = true;
+        Ok(())
+    }
+
+    /// Advances the computed step (the leap-frog).
+    pub fn advance(&mut self) {
+        self.advance_with(&mut |_, _| {});
+    }
+
+    /// Runs ops in order, calling `seen(op, arrays)` after each.
     fn run(
         &mut self,
         ops: &[Op],
