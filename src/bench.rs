@@ -4,9 +4,9 @@
 
 use crate::case::{Case, LoadedCase};
 use crate::engine::cpu::CpuEngine;
-use crate::setup::Setup;
 use crate::engine::gpu;
 use crate::schemes::ono2007;
+use crate::setup::Setup;
 use crate::simulation::{BackendChoice, GPU_BATCH, Simulation};
 use serde::Serialize;
 use std::path::{Path, PathBuf};

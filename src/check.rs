@@ -1,8 +1,8 @@
 //! `sloshsph check CASE`: validates a case without running it and says what a run would do.
 
 use crate::case::{Case, ExcitationKind};
-use crate::excitation::Forcing;
 use crate::engine::gpu;
+use crate::excitation::Forcing;
 use crate::setup::Setup;
 use crate::simulation::GPU_BATCH;
 use std::fmt::Write as _;

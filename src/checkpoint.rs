@@ -8,9 +8,9 @@
 //! kinds as u32).
 //! Written to a temporary file and renamed into place.
 
+use crate::case::Case;
 use crate::fields::StepState;
 use crate::schemes::ono2007;
-use crate::case::Case;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 

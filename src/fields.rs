@@ -302,7 +302,10 @@ impl StepState {
     pub fn decode(decls: &'static [FieldDecl], bytes: &[u8]) -> Result<StepState, String> {
         let rec = Self::record_bytes(decls);
         if rec == 0 || bytes.len() as u64 % rec != 0 {
-            return Err(format!("{} bytes of particle state are not a whole number of {rec}-byte records", bytes.len()));
+            return Err(format!(
+                "{} bytes of particle state are not a whole number of {rec}-byte records",
+                bytes.len()
+            ));
         }
         let n = bytes.len() as u64 / rec;
         let mut at = 0usize;

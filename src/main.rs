@@ -246,9 +246,11 @@ fn main() -> ExitCode {
             }
             let backend = match backend {
                 Backend::Auto => BackendChoice::Auto { adapter: None },
-                Backend::Gpu => {
-                    BackendChoice::Gpu { adapter: None, profile: false, workgroup: sloshsph::engine::gpu::DEFAULT_WORKGROUP }
-                }
+                Backend::Gpu => BackendChoice::Gpu {
+                    adapter: None,
+                    profile: false,
+                    workgroup: sloshsph::engine::gpu::DEFAULT_WORKGROUP,
+                },
                 Backend::Cpu => BackendChoice::Cpu,
             };
             let out = out.unwrap_or_else(|| PathBuf::from(format!("{}-spacing", loaded.case.output.directory)));

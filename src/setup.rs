@@ -42,13 +42,54 @@ pub struct Setup {
 
 impl Setup {
     pub fn from_case(case: &Case) -> Self {
-        let dx = case.particles.spacing;
-        let nx = (case.tank.width / dx).round() as i64;
-        let ny = (case.tank.height / dx).round() as i64;
-        let nf = (case.fluid.depth / dx).round() as i64;
-        let layers = case.tank.wall_layers as i64;
-        let at = |i: i64| ((i as f64 + 0.5) * dx) as f32;
+        let mut sites = Sites::new(case);
+        let n_fluid = sites.fluid_and_baffles(case);
+        let probes = sites.walls(case);
+        let n_wall = sites.pos.len() - n_fluid;
+        let vel = vec![Vector::ZERO; sites.pos.len()];
+        Setup { pos: sites.pos, vel, kind: sites.kind, n_fluid, n_wall, probes, grid: grid(case) }
+    }
+}
 
+/// The lattice of a case: sites at cell centres ((i + ½) dx, (j + ½) dx), i and j counted from
+/// the inner tank corner (negative outside it), and the particles placed so far.
+struct Sites {
+    dx: f64,
+    nx: i64,
+    ny: i64,
+    layers: i64,
+    pos: Vec<Vector>,
+    kind: Vec<u32>,
+}
+
+impl Sites {
+    fn new(case: &Case) -> Self {
+        let dx = case.particles.spacing;
+        Sites {
+            dx,
+            nx: (case.tank.width / dx).round() as i64,
+            ny: (case.tank.height / dx).round() as i64,
+            layers: case.tank.wall_layers as i64,
+            pos: Vec::new(),
+            kind: Vec::new(),
+        }
+    }
+
+    fn at(&self, i: i64) -> f32 {
+        ((i as f64 + 0.5) * self.dx) as f32
+    }
+
+    fn push(&mut self, i: i64, j: i64, kind: u32) -> u32 {
+        self.pos.push(vector(self.at(i), self.at(j)));
+        self.kind.push(kind);
+        (self.pos.len() - 1) as u32
+    }
+
+    /// Every site inside the tank is fluid (in a block), a baffle particle, or empty: the fluid
+    /// first, then the baffles. Returns the number of fluid particles.
+    fn fluid_and_baffles(&mut self, case: &Case) -> usize {
+        let dx = self.dx;
+        let nf = (case.fluid.depth / dx).round() as i64;
         let centre = |i: i64| (i as f64 + 0.5) * dx;
         let inside = |r: &[f64; 4], x: f64, y: f64| x > r[0] && x < r[1] && y > r[2] && y < r[3];
         let baffles: Vec<[f64; 4]> = case.tank.baffles.iter().map(|b| b.rect(&case.tank)).collect();
@@ -57,52 +98,40 @@ impl Setup {
         } else {
             case.fluid.blocks.iter().map(|b| [b.x[0], b.x[1], b.y[0], b.y[1]]).collect()
         };
-        // Every lattice site inside the tank is fluid (in a block), a baffle particle, or empty.
-        let mut pos = Vec::new();
-        let mut kind = Vec::new();
-        for j in 0..ny {
-            for i in 0..nx {
-                let (x, y) = (centre(i), centre(j));
-                if baffles.iter().any(|r| inside(r, x, y)) {
-                    continue;
-                }
-                if blocks.iter().any(|r| inside(r, x, y)) {
-                    pos.push(vector(at(i), at(j)));
-                    kind.push(KIND_FLUID);
+        let in_baffle = |i: i64, j: i64| baffles.iter().any(|r| inside(r, centre(i), centre(j)));
+        let in_block = |i: i64, j: i64| blocks.iter().any(|r| inside(r, centre(i), centre(j)));
+        for (kind, wanted) in [(KIND_FLUID, true), (KIND_WALL, false)] {
+            for j in 0..self.ny {
+                for i in 0..self.nx {
+                    let take = if wanted { !in_baffle(i, j) && in_block(i, j) } else { in_baffle(i, j) };
+                    if take {
+                        self.push(i, j, kind);
+                    }
                 }
             }
         }
-        let n_fluid = pos.len();
-        for j in 0..ny {
-            for i in 0..nx {
-                let (x, y) = (centre(i), centre(j));
-                if baffles.iter().any(|r| inside(r, x, y)) {
-                    pos.push(vector(at(i), at(j)));
-                    kind.push(KIND_WALL);
-                }
-            }
-        }
+        self.kind.iter().filter(|&&k| k == KIND_FLUID).count()
+    }
+
+    /// The wall layers: floor (and roof) rows run across the corner blocks; the inner layer of
+    /// each wall is watched by the probes.
+    fn walls(&mut self, case: &Case) -> WallProbes {
+        let (nx, ny, layers) = (self.nx, self.ny, self.layers);
         let mut probes = WallProbes::default();
-        let wall = |p: Vector, kind: &mut Vec<u32>, pos: &mut Vec<Vector>| -> u32 {
-            pos.push(p);
-            kind.push(KIND_WALL);
-            (pos.len() - 1) as u32
-        };
-        // Floor (and roof) rows include the corner blocks.
         for k in 0..layers {
             for i in -layers..nx + layers {
-                wall(vector(at(i), at(-1 - k)), &mut kind, &mut pos);
+                self.push(i, -1 - k, KIND_WALL);
             }
         }
         for k in 0..layers {
             for j in 0..ny {
-                let id = wall(vector(at(-1 - k), at(j)), &mut kind, &mut pos);
+                let id = self.push(-1 - k, j, KIND_WALL);
                 if k == 0 {
                     probes.left.push(id);
                 }
             }
             for j in 0..ny {
-                let id = wall(vector(at(nx + k), at(j)), &mut kind, &mut pos);
+                let id = self.push(nx + k, j, KIND_WALL);
                 if k == 0 {
                     probes.right.push(id);
                 }
@@ -111,30 +140,29 @@ impl Setup {
         if case.tank.top == Top::Roof {
             for k in 0..layers {
                 for i in -layers..nx + layers {
-                    let id = wall(vector(at(i), at(ny + k)), &mut kind, &mut pos);
+                    let id = self.push(i, ny + k, KIND_WALL);
                     if k == 0 && (0..nx).contains(&i) {
                         probes.roof.push(id);
                     }
                 }
             }
         }
-        let n_wall = pos.len() - n_fluid;
-
-        // The grid covers the walls plus one cell; an open tank gets its height again as head room
-        // for splashes. A particle that leaves it stops the run with an error.
-        let h = case.h();
-        let support = 2.0 * h;
-        let outer = layers as f64 * dx;
-        let lo = [-outer - support, -outer - support];
-        let top = match case.tank.top {
-            Top::Roof => case.tank.height + outer + support,
-            Top::Open => 2.0 * case.tank.height + outer + support,
-        };
-        let hi = [case.tank.width + outer + support, top];
-        let grid = GridGeometry::covering(lo, hi, support);
-        let vel = vec![Vector::ZERO; pos.len()];
-        Setup { pos, vel, kind, n_fluid, n_wall, probes, grid }
+        probes
     }
+}
+
+/// The grid covers the walls plus one cell; an open tank gets its height again as head room for
+/// splashes. A particle that leaves it stops the run with an error.
+fn grid(case: &Case) -> GridGeometry {
+    let support = 2.0 * case.h();
+    let outer = case.tank.wall_layers as f64 * case.particles.spacing;
+    let lo = [-outer - support, -outer - support];
+    let top = match case.tank.top {
+        Top::Roof => case.tank.height + outer + support,
+        Top::Open => 2.0 * case.tank.height + outer + support,
+    };
+    let hi = [case.tank.width + outer + support, top];
+    GridGeometry::covering(lo, hi, support)
 }
 
 #[cfg(test)]

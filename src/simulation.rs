@@ -116,7 +116,8 @@ impl Simulation {
         let setup = Setup::from_case(case);
         let columns = Columns::new(case.tank.width, case.particles.spacing, case.output.wave_strip, case.fluid.depth);
         let watched = setup.probes.all();
-        let layout = ProbeLayout { watched: watched.len() as u32, columns: columns.n as u32, column_width: columns.width };
+        let layout =
+            ProbeLayout { watched: watched.len() as u32, columns: columns.n as u32, column_width: columns.width };
         let params = SimParams::new(case, &setup.grid, setup.pos.len(), layout);
         let housner = Housner {
             rho: case.fluid.density,
@@ -227,7 +228,13 @@ impl Engines<'_> {
         Box::new(CpuEngine::new(self.scheme, self.params, self.state, self.watched, self.steps == 0))
     }
 
-    fn gpu(&self, adapter: &Option<String>, hardware_only: bool, profile: bool, workgroup: u32) -> Result<Box<dyn Backend>, String> {
+    fn gpu(
+        &self,
+        adapter: &Option<String>,
+        hardware_only: bool,
+        profile: bool,
+        workgroup: u32,
+    ) -> Result<Box<dyn Backend>, String> {
         // The largest buffer: a 16-byte field per particle, or the probe slots of a batch.
         let probes = GPU_BATCH as u64 * (self.params.n_watched as u64 + self.params.n_columns as u64);
         let max_binding = 16 * (self.state.particles() as u64).max(probes);
@@ -248,7 +255,9 @@ impl Engines<'_> {
     fn open(&self, choice: &BackendChoice) -> Result<(Box<dyn Backend>, Option<String>), String> {
         Ok(match choice {
             BackendChoice::Cpu => (self.cpu(), None),
-            BackendChoice::Gpu { adapter, profile, workgroup } => (self.gpu(adapter, false, *profile, *workgroup)?, None),
+            BackendChoice::Gpu { adapter, profile, workgroup } => {
+                (self.gpu(adapter, false, *profile, *workgroup)?, None)
+            }
             BackendChoice::Auto { adapter } => match self.gpu(adapter, true, false, gpu::DEFAULT_WORKGROUP) {
                 Ok(b) => (b, Some("auto: a hardware GPU is present".to_string())),
                 Err(e) => (self.cpu(), Some(format!("auto: {e}; using the CPU backend"))),

@@ -50,8 +50,9 @@ fn random_particles(n: usize, seed: u64) -> Particles {
     let mut r = Lcg(seed);
     let pos: Vec<Vector> = (0..n).map(|_| vector(0.1 + side * r.next(), 0.1 + side * r.next())).collect();
     let kind: Vec<u32> = (0..n).map(|i| if i % 5 == 4 { KIND_WALL } else { KIND_FLUID }).collect();
-    let vel: Vec<Vector> =
-        (0..n).map(|i| if kind[i] == KIND_WALL { Vector::ZERO } else { vector(r.next() - 0.5, r.next() - 0.5) }).collect();
+    let vel: Vec<Vector> = (0..n)
+        .map(|i| if kind[i] == KIND_WALL { Vector::ZERO } else { vector(r.next() - 0.5, r.next() - 0.5) })
+        .collect();
     let grid = GridGeometry::covering([0.0, 0.0], [side as f64 + 0.3, side as f64 + 0.3], 2.0 * case.h());
     let watched: Vec<u32> = (0..n as u32).filter(|i| i % 5 == 4).take(40).collect();
     let layout = ProbeLayout { watched: watched.len() as u32, columns: 9, column_width: side as f64 / 9.0 };
@@ -132,7 +133,12 @@ fn assert_step_matches(gpu: &mut GpuEngine, cpu: &mut CpuEngine, body: Vector, w
             }
             let (g, c): (Vec<u32>, Vec<u32>) = (bytemuck::pod_collect_to_vec(&got), bytemuck::pod_collect_to_vec(want));
             if let Some(e) = g.iter().zip(&c).position(|(a, b)| a != b) {
-                panic!("{when}: {label} wrote {f} differently, first at word {e} of {}: gpu {:#x} cpu {:#x}", g.len(), g[e], c[e]);
+                panic!(
+                    "{when}: {label} wrote {f} differently, first at word {e} of {}: gpu {:#x} cpu {:#x}",
+                    g.len(),
+                    g[e],
+                    c[e]
+                );
             }
             assert_eq!(g.len(), c.len(), "{when}: {label}: {f}: lengths");
         }

@@ -161,7 +161,12 @@ fn artificial_viscosity_dissipates() {
         p2.eos_b = 0.0;
         p2.viscosity = 0.0;
         p2.n_particles = 2;
-        CpuEngine::from_particles(p2, vec![vector(0.7, 0.7), vector(0.72, 0.7)], vec![vector(0.5, 0.0), vector(-0.5, 0.0)], vec![KIND_FLUID; 2])
+        CpuEngine::from_particles(
+            p2,
+            vec![vector(0.7, 0.7), vector(0.72, 0.7)],
+            vec![vector(0.5, 0.0), vector(-0.5, 0.0)],
+            vec![KIND_FLUID; 2],
+        )
     };
     let ke = |s: &CpuEngine| s.field::<Vector>("vel").iter().map(|v| (v[0] * v[0] + v[1] * v[1]) as f64).sum::<f64>();
     let ke0 = ke(&two);

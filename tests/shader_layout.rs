@@ -80,12 +80,20 @@ fn binding_mismatches(def: &PassDef, m: &naga::Module) -> Vec<String> {
     wgsl.sort_by_key(|w| w.0);
     let mut out = Vec::new();
     if wgsl.len() != def.bindings.len() {
-        out.push(format!("{}: WGSL declares {} storage bindings, the registry {}", def.name, wgsl.len(), def.bindings.len()));
+        out.push(format!(
+            "{}: WGSL declares {} storage bindings, the registry {}",
+            def.name,
+            wgsl.len(),
+            def.bindings.len()
+        ));
     }
     for (k, (b, w)) in def.bindings.iter().zip(&wgsl).enumerate() {
         let want = 2 + k as u32;
         if w.0 != want || w.1 != b.name || w.2 != b.access {
-            out.push(format!("{}: @binding({}) is {} {:?}, the registry says @binding({want}) {} {:?}", def.name, w.0, w.1, w.2, b.name, b.access));
+            out.push(format!(
+                "{}: @binding({}) is {} {:?}, the registry says @binding({want}) {} {:?}",
+                def.name, w.0, w.1, w.2, b.name, b.access
+            ));
         }
         // The element type must be the declared field's (a gather's src/dst take the field's).
         if let Some(d) = SCHEME.fields.iter().find(|d| d.name == b.name)

@@ -210,7 +210,11 @@ impl Backend for CpuEngine {
     fn compute_steps(&mut self, bodies: &[Vector], out: &mut Vec<StepProbes>) -> Result<(), BatchFailure> {
         for (index, &body) in bodies.iter().enumerate() {
             let mut p = StepProbes::default();
-            self.step_observed(body, &mut p, &mut |_, _| {}).map_err(|fault| BatchFailure { index, fault, detail: None })?;
+            self.step_observed(body, &mut p, &mut |_, _| {}).map_err(|fault| BatchFailure {
+                index,
+                fault,
+                detail: None,
+            })?;
             out.push(p);
         }
         Ok(())

@@ -58,7 +58,9 @@ fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
         body: vector(a.step.body_x, a.step.body_y),
     };
     match a.lists.as_deref() {
-        None => for_each_particle(&mut acc, GridFeed::new(x.p, arr.get("cell_start"), x.pos), |i, n| particle(&x, n, i)),
+        None => {
+            for_each_particle(&mut acc, GridFeed::new(x.p, arr.get("cell_start"), x.pos), |i, n| particle(&x, n, i))
+        }
         Some(lists) => for_each_particle(&mut acc, ListFeed { lists, pos: x.pos }, |i, n| particle(&x, n, i)),
     }
     let fault = faults::acceleration_fault(arr.get("id"), x.kind, &acc);

@@ -49,7 +49,13 @@ pub const PASS: PassDef = PassDef {
 fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
     let r = &*a.arrays;
     let grid = GridFeed::new(a.params, r.get("cell_start"), r.get("pos"));
-    let x = Inputs { vpred: r.get("vpred"), kind: r.get("kind"), id: r.get("id"), rho: r.get("rho"), stress: r.get("stress") };
+    let x = Inputs {
+        vpred: r.get("vpred"),
+        kind: r.get("kind"),
+        id: r.get("id"),
+        rho: r.get("rho"),
+        stress: r.get("stress"),
+    };
     wall_pressures(a.params, grid, r.get("watched"), r.get("index_of_id"), &x, &mut a.probes.wall_pressure);
     column_tops(a.params, grid.pos, x.kind, &mut a.probes.column_top);
     a.probes.kinetic_energy = kinetic_energy(a.params, x.vpred, x.kind) as f64;
@@ -89,7 +95,14 @@ fn smoothed_pressure(p: &SimParams, mut grid: GridFeed, rho: &[f32], stress: &[S
 
 /// For each watched wall particle, the smoothed pressure of its nearest fluid particle (ties:
 /// the lower id; 0 when none is within the support).
-fn wall_pressures(p: &SimParams, mut grid: GridFeed, watched: &[u32], index_of_id: &[u32], x: &Inputs, out: &mut Vec<f32>) {
+fn wall_pressures(
+    p: &SimParams,
+    mut grid: GridFeed,
+    watched: &[u32],
+    index_of_id: &[u32],
+    x: &Inputs,
+    out: &mut Vec<f32>,
+) {
     out.resize(watched.len(), 0.0);
     for (w, out_p) in watched.iter().zip(out.iter_mut()) {
         let i = index_of_id[*w as usize] as usize;

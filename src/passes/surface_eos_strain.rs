@@ -42,7 +42,9 @@ fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
         None => {
             let vol = |j: usize| p.mass / rho_sum[j];
             let grid = GridFeed::new(p, a.arrays.get("cell_start"), pos);
-            for_each_particle2(&mut rho, &mut stress, grid, |i, near| particle(p, near, i, pos, vpred, rho_sum[i], vol));
+            for_each_particle2(&mut rho, &mut stress, grid, |i, near| {
+                particle(p, near, i, pos, vpred, rho_sum[i], vol)
+            });
         }
         Some(lists) => {
             let mut v = std::mem::take(&mut lists.vol);

@@ -9,10 +9,10 @@ use crate::fields::{
     FieldDecl,
     Life::{self, BatchOut, Input, Step},
 };
-use crate::schemes::recording::{Op, Recording};
 use crate::passes::{
     cell_sort, density, force, gather, grid_count, grid_scan, grid_scatter, leapfrog, probes, surface_eos_strain,
 };
+use crate::schemes::recording::{Op, Recording};
 
 const fn field(
     name: &'static str,

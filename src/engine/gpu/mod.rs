@@ -129,7 +129,14 @@ impl GpuEngine {
             reduce: REDUCE as u32,
             workgroup,
         };
-        let cx = program::Context { device: d, passes: &passes, fields: &fields, params: &params_buf, steps: &steps_uniform, domains };
+        let cx = program::Context {
+            device: d,
+            passes: &passes,
+            fields: &fields,
+            params: &params_buf,
+            steps: &steps_uniform,
+            domains,
+        };
         let programs = [Program::new(&cx, &scheme, 0), Program::new(&cx, &scheme, 1)];
         let staging = d.create_buffer(&wgpu::BufferDescriptor {
             label: Some("staging"),
@@ -194,7 +201,8 @@ impl GpuEngine {
                 }
                 _ => None,
             };
-            let mut c = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some(pass.def.name), timestamp_writes: tw });
+            let mut c = enc
+                .begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some(pass.def.name), timestamp_writes: tw });
             match &s.prepared {
                 Prepared::Dispatch { bind, groups, .. } => {
                     c.set_bind_group(0, bind, &[offset]);
@@ -330,8 +338,7 @@ impl GpuEngine {
         self.clear_batch_outputs(&mut enc);
         self.ctx.queue.submit([enc.finish()]);
         let prog = &self.programs[self.parity];
-        let phases: [&[Step]; 3] =
-            [if self.pending { &prog.advance } else { &[] }, &prog.compute, &prog.probe];
+        let phases: [&[Step]; 3] = [if self.pending { &prog.advance } else { &[] }, &prog.compute, &prog.probe];
         for s in phases.into_iter().flatten() {
             let mut enc = self.ctx.device.create_command_encoder(&Default::default());
             self.encode(&mut enc, std::slice::from_ref(s), 0, None);
@@ -453,8 +460,7 @@ impl Backend for GpuEngine {
     }
 
     fn profile(&self) -> Option<Vec<(String, f64)>> {
-        (self.profile_batches > 0).then(|| {
-            self.profile_sum.iter().map(|(n, s)| (n.to_string(), s / self.profile_batches as f64)).collect()
-        })
+        (self.profile_batches > 0)
+            .then(|| self.profile_sum.iter().map(|(n, s)| (n.to_string(), s / self.profile_batches as f64)).collect())
     }
 }

@@ -108,6 +108,10 @@ impl Pass {
         for (k, b) in storage.iter().enumerate() {
             entries.push(wgpu::BindGroupEntry { binding: 2 + k as u32, resource: b.as_entire_binding() });
         }
-        device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(self.def.name), layout: &self.layout, entries: &entries })
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some(self.def.name),
+            layout: &self.layout,
+            entries: &entries,
+        })
     }
 }

@@ -35,9 +35,15 @@ impl Domains {
 /// One op, ready to encode.
 pub enum Prepared {
     Clear(wgpu::Buffer),
-    Dispatch { pass: usize, bind: wgpu::BindGroup, groups: Vec<u32> },
+    Dispatch {
+        pass: usize,
+        bind: wgpu::BindGroup,
+        groups: Vec<u32>,
+    },
     /// The multi-level scan (its bind groups live in `GpuScan`).
-    Scan { pass: usize },
+    Scan {
+        pass: usize,
+    },
 }
 
 /// A prepared op with its recording op and the buffer each field sits in after it.

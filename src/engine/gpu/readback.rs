@@ -62,10 +62,18 @@ pub struct Timestamps {
 impl Timestamps {
     pub fn new(device: &wgpu::Device, ops: u32) -> Self {
         let count = 2 * ops.max(1);
-        let set =
-            device.create_query_set(&wgpu::QuerySetDescriptor { label: Some("profile"), ty: wgpu::QueryType::Timestamp, count });
+        let set = device.create_query_set(&wgpu::QuerySetDescriptor {
+            label: Some("profile"),
+            ty: wgpu::QueryType::Timestamp,
+            count,
+        });
         let buf = |label, usage| {
-            device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size: 8 * count as u64, usage, mapped_at_creation: false })
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: 8 * count as u64,
+                usage,
+                mapped_at_creation: false,
+            })
         };
         let resolve = buf("profile resolve", wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC);
         let read = buf("profile read", wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST);
@@ -85,6 +93,10 @@ impl Timestamps {
         drop(view);
         self.read.unmap();
         let period = ctx.queue.get_timestamp_period() as f64 * 1e-9;
-        Some((0..self.count as usize / 2).map(|k| ticks[2 * k + 1].saturating_sub(ticks[2 * k]) as f64 * period).collect())
+        Some(
+            (0..self.count as usize / 2)
+                .map(|k| ticks[2 * k + 1].saturating_sub(ticks[2 * k]) as f64 * period)
+                .collect(),
+        )
     }
 }
