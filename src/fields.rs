@@ -143,7 +143,7 @@ impl Array {
 
     /// From little-endian bytes (a read-back or a checkpoint); None if the length does not fit.
     pub fn from_bytes(elem: Elem, b: &[u8]) -> Option<Self> {
-        if b.len() as u64 % elem.bytes() != 0 {
+        if !(b.len() as u64).is_multiple_of(elem.bytes()) {
             return None;
         }
         Some(match elem {
@@ -301,7 +301,7 @@ impl StepState {
     /// The inverse of `encode` for the fields of `decls`; Err if the length does not fit.
     pub fn decode(decls: &'static [FieldDecl], bytes: &[u8]) -> Result<StepState, String> {
         let rec = Self::record_bytes(decls);
-        if rec == 0 || bytes.len() as u64 % rec != 0 {
+        if rec == 0 || !(bytes.len() as u64).is_multiple_of(rec) {
             return Err(format!(
                 "{} bytes of particle state are not a whole number of {rec}-byte records",
                 bytes.len()

@@ -3,6 +3,7 @@
 
 use crate::case::Case;
 use crate::dim::{Vector, vector};
+use crate::engine::Start;
 use crate::engine::backend::{Backend, ParticleSnapshot};
 use crate::engine::cpu::CpuEngine;
 use crate::engine::gpu::{self, GpuEngine};
@@ -12,7 +13,7 @@ use crate::fields::{Array, StepState};
 use crate::params::{ProbeLayout, SimParams};
 use crate::passes::probes::StepProbes;
 use crate::probes::Columns;
-use crate::schemes::{Scheme, ono2007};
+use crate::schemes::ono2007;
 use crate::setup::{Setup, WallProbes};
 use crate::theory::Housner;
 use std::fmt;
@@ -132,8 +133,8 @@ impl Simulation {
             Some((s, k)) => (s.clone(), k),
             None => (initial_state(&setup), 0),
         };
-        let engine = Engines { scheme: ono2007::SCHEME, params, state: &state, watched: &watched, steps };
-        let (backend, backend_note) = engine.open(choice)?;
+        let start = Start { scheme: ono2007::SCHEME, params, state: &state, watched: &watched, steps };
+        let (backend, backend_note) = open_engine(&start, choice)?;
         Ok(Simulation {
             case: case.clone(),
             params,
@@ -214,54 +215,31 @@ pub fn initial_state(setup: &Setup) -> StepState {
     StepState { fields }
 }
 
-/// What either engine starts from.
-struct Engines<'a> {
-    scheme: Scheme,
-    params: SimParams,
-    state: &'a StepState,
-    watched: &'a [u32],
-    steps: u64,
+fn gpu_engine(
+    start: &Start,
+    adapter: &Option<String>,
+    hardware_only: bool,
+    profile: bool,
+    workgroup: u32,
+) -> Result<Box<dyn Backend>, String> {
+    // The largest buffer: a 16-byte field per particle, or the probe slots of a batch.
+    let probes = GPU_BATCH as u64 * (start.params.n_watched as u64 + start.params.n_columns as u64);
+    let max_binding = 16 * (start.state.particles() as u64).max(probes);
+    let ctx = gpu::context::open(adapter.as_deref(), hardware_only, max_binding, profile)?;
+    Ok(Box::new(GpuEngine::new(ctx, start, GPU_BATCH, workgroup)))
 }
 
-impl Engines<'_> {
-    fn cpu(&self) -> Box<dyn Backend> {
-        Box::new(CpuEngine::new(self.scheme, self.params, self.state, self.watched, self.steps == 0))
-    }
-
-    fn gpu(
-        &self,
-        adapter: &Option<String>,
-        hardware_only: bool,
-        profile: bool,
-        workgroup: u32,
-    ) -> Result<Box<dyn Backend>, String> {
-        // The largest buffer: a 16-byte field per particle, or the probe slots of a batch.
-        let probes = GPU_BATCH as u64 * (self.params.n_watched as u64 + self.params.n_columns as u64);
-        let max_binding = 16 * (self.state.particles() as u64).max(probes);
-        let ctx = gpu::context::open(adapter.as_deref(), hardware_only, max_binding, profile)?;
-        Ok(Box::new(GpuEngine::new(
-            ctx,
-            self.scheme,
-            self.params,
-            self.state,
-            self.watched,
-            GPU_BATCH,
-            workgroup,
-            self.steps,
-        )))
-    }
-
-    /// The backend `choice` asks for, and for `auto` why it chose what it chose.
-    fn open(&self, choice: &BackendChoice) -> Result<(Box<dyn Backend>, Option<String>), String> {
-        Ok(match choice {
-            BackendChoice::Cpu => (self.cpu(), None),
-            BackendChoice::Gpu { adapter, profile, workgroup } => {
-                (self.gpu(adapter, false, *profile, *workgroup)?, None)
-            }
-            BackendChoice::Auto { adapter } => match self.gpu(adapter, true, false, gpu::DEFAULT_WORKGROUP) {
-                Ok(b) => (b, Some("auto: a hardware GPU is present".to_string())),
-                Err(e) => (self.cpu(), Some(format!("auto: {e}; using the CPU backend"))),
-            },
-        })
-    }
+/// The engine `choice` asks for, and for `auto` why it chose what it chose.
+fn open_engine(start: &Start, choice: &BackendChoice) -> Result<(Box<dyn Backend>, Option<String>), String> {
+    let cpu = || Box::new(CpuEngine::new(start)) as Box<dyn Backend>;
+    Ok(match choice {
+        BackendChoice::Cpu => (cpu(), None),
+        BackendChoice::Gpu { adapter, profile, workgroup } => {
+            (gpu_engine(start, adapter, false, *profile, *workgroup)?, None)
+        }
+        BackendChoice::Auto { adapter } => match gpu_engine(start, adapter, true, false, gpu::DEFAULT_WORKGROUP) {
+            Ok(b) => (b, Some("auto: a hardware GPU is present".to_string())),
+            Err(e) => (cpu(), Some(format!("auto: {e}; using the CPU backend"))),
+        },
+    })
 }

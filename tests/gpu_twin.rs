@@ -3,12 +3,13 @@
 
 use sloshsph::case::Case;
 use sloshsph::dim::{Vector, vector};
+use sloshsph::engine::Start;
 use sloshsph::engine::backend::Backend;
 use sloshsph::engine::cpu::{CpuEngine, CpuMode};
 use sloshsph::engine::gpu::context::{GpuContext, open};
 use sloshsph::engine::gpu::pipelines::Pass;
 use sloshsph::engine::gpu::scan::GpuScan;
-use sloshsph::engine::gpu::{DEFAULT_WORKGROUP, GpuEngine, decode_order};
+use sloshsph::engine::gpu::{DEFAULT_WORKGROUP, FieldReader, GpuEngine, decode_order};
 use sloshsph::fields::{Array, StepState};
 use sloshsph::params::{GridGeometry, KIND_FLUID, KIND_WALL, ProbeLayout, SimParams};
 use sloshsph::passes::grid_scan::grid_scan;
@@ -114,7 +115,7 @@ fn assert_step_matches(gpu: &mut GpuEngine, cpu: &mut CpuEngine, body: Vector, w
     let mut k = 0;
     let mut start = Vec::new();
     let mut batch_out: Vec<(&str, Vec<u8>)> = Vec::new();
-    gpu.step_observed(body, &mut |op: &Op, read: &dyn Fn(&str) -> Vec<u8>| {
+    gpu.step_observed(body, &mut |op: &Op, read: FieldReader| {
         for f in op.writes() {
             if !SCHEME.fields.iter().any(|d| d.name == f && d.on_cpu()) {
                 batch_out.push((f, read(f)));
@@ -177,9 +178,10 @@ fn assert_same_probes(g: &[StepProbes], c: &[StepProbes], when: &str) {
 fn each_dispatch_matches_its_cpu_twin_on_random_input() {
     for (n, seed, wg) in [(3000usize, 1u64, DEFAULT_WORKGROUP), (777, 2, 64)] {
         let (p, state, watched) = random_particles(n, seed);
-        let mut gpu = GpuEngine::new(device(), SCHEME, p, &state, &watched, 8, wg, 0);
+        let start = Start { scheme: SCHEME, params: p, state: &state, watched: &watched, steps: 0 };
+        let mut gpu = GpuEngine::new(device(), &start, 8, wg);
         // The twins as the shaders walk (the listed fast path is checked in tests/determinism.rs).
-        let mut cpu = CpuEngine::new(SCHEME, p, &state, &watched, true);
+        let mut cpu = CpuEngine::new(&start);
         cpu.mode = CpuMode::Twin;
         for (k, b) in [[0.3f32, -9.8], [0.1, -9.8], [-0.2, -9.8], [0.0, -9.8], [0.4, -9.8]].iter().enumerate() {
             assert_step_matches(&mut gpu, &mut cpu, vector(b[0], b[1]), &format!("n = {n}, step {k}"));
@@ -191,8 +193,9 @@ fn each_dispatch_matches_its_cpu_twin_on_random_input() {
 #[test]
 fn batched_steps_equal_op_by_op_steps() {
     let (p, state, watched) = random_particles(1000, 3);
-    let mut gpu = GpuEngine::new(device(), SCHEME, p, &state, &watched, 8, DEFAULT_WORKGROUP, 0);
-    let mut cpu = CpuEngine::new(SCHEME, p, &state, &watched, true);
+    let start = Start { scheme: SCHEME, params: p, state: &state, watched: &watched, steps: 0 };
+    let mut gpu = GpuEngine::new(device(), &start, 8, DEFAULT_WORKGROUP);
+    let mut cpu = CpuEngine::new(&start);
     let bodies: Vec<Vector> = (0..7).map(|k| vector(0.05 * k as f32, -9.8)).collect();
     let (mut pg, mut pc) = (vec![], vec![]);
     gpu.compute_steps(&bodies, &mut pg).unwrap();
@@ -285,8 +288,9 @@ fn scan_matches_at_awkward_sizes() {
 fn grid_sort_matches_at_awkward_sizes() {
     for n in [1usize, 255, 256, 257, 65_537] {
         let (p, state, watched) = random_particles(n, n as u64);
-        let mut gpu = GpuEngine::new(device(), SCHEME, p, &state, &watched, 1, DEFAULT_WORKGROUP, 0);
-        let mut cpu = CpuEngine::new(SCHEME, p, &state, &watched, true);
+        let start = Start { scheme: SCHEME, params: p, state: &state, watched: &watched, steps: 0 };
+        let mut gpu = GpuEngine::new(device(), &start, 1, DEFAULT_WORKGROUP);
+        let mut cpu = CpuEngine::new(&start);
         assert_step_matches(&mut gpu, &mut cpu, vector(0.0, -9.8), &format!("n = {n}"));
     }
 }
@@ -370,7 +374,8 @@ fn both_backends_detect_the_same_blow_up() {
 fn a_lost_device_is_an_error_not_a_panic() {
     let ctx = open(Some("vulkan"), false, 64 << 20, false).expect("a Vulkan adapter");
     let (p, state, watched) = random_particles(500, 5);
-    let mut gpu = GpuEngine::new(ctx, SCHEME, p, &state, &watched, 4, DEFAULT_WORKGROUP, 0);
+    let start = Start { scheme: SCHEME, params: p, state: &state, watched: &watched, steps: 0 };
+    let mut gpu = GpuEngine::new(ctx, &start, 4, DEFAULT_WORKGROUP);
     let mut out = vec![];
     gpu.compute_steps(&[vector(0.0, -9.8)], &mut out).unwrap();
     gpu.device().destroy();

@@ -2,6 +2,7 @@
 //! the scheme's fields, parallel over particles with rayon. Every value a particle gets depends
 //! only on its neighbours in a fixed order, so the result does not depend on the thread count.
 
+use super::Start;
 use super::backend::{Backend, BatchFailure, ParticleSnapshot, snapshot_fields};
 use crate::dim::Vector;
 use crate::faults::Fault;
@@ -56,9 +57,9 @@ pub struct CpuEngine {
 }
 
 impl CpuEngine {
-    /// From a step state by id (the initial particles or a checkpoint); `first_step`: no step has
-    /// been taken yet.
-    pub fn new(scheme: Scheme, params: SimParams, state: &StepState, watched: &[u32], first_step: bool) -> Self {
+    /// From the start's step state (the initial particles or a checkpoint).
+    pub fn new(start: &Start) -> Self {
+        let Start { scheme, params, state, watched, steps } = *start;
         let n = state.particles();
         let sizes = Sizes {
             particles: n as u64,
@@ -83,7 +84,7 @@ impl CpuEngine {
             mode: CpuMode::Listed,
             lists: NeighbourLists::default(),
             timers: None,
-            first_step,
+            first_step: steps == 0,
             pending: false,
             threads: rayon::current_num_threads(),
         }
@@ -97,7 +98,8 @@ impl CpuEngine {
             ("vpred", Array::Vector(vel)),
             ("kind", Array::U32(kind)),
         ];
-        Self::new(crate::schemes::ono2007::SCHEME, params, &StepState { fields }, &[], true)
+        let state = StepState { fields };
+        Self::new(&Start { scheme: crate::schemes::ono2007::SCHEME, params, state: &state, watched: &[], steps: 0 })
     }
 
     /// Advances the pending step, then computes the next one at the new positions (no probes).

@@ -9,6 +9,7 @@ pub mod program;
 pub mod readback;
 pub mod scan;
 
+use super::Start;
 use super::backend::{Backend, BatchFailure, ParticleSnapshot, snapshot_fields};
 use crate::dim::Vector;
 use crate::faults::Fault;
@@ -25,6 +26,9 @@ use program::{Domains, Prepared, Program, Step};
 use readback::{Timestamps, read_back};
 use scan::GpuScan;
 use wgpu::util::DeviceExt;
+
+/// Reads a field's bytes by name (after an op of `GpuEngine::step_observed`).
+pub type FieldReader<'a> = &'a dyn Fn(&str) -> Vec<u8>;
 
 /// Fault words per step slot (twin of FAULTS in faults.wgsl).
 pub const FAULTS: u64 = 3;
@@ -89,18 +93,10 @@ pub struct GpuEngine {
 }
 
 impl GpuEngine {
-    /// Uploads a step state by id after `steps` steps (the initial particles: 0) and prepares the
-    /// scheme's recording.
-    pub fn new(
-        ctx: GpuContext,
-        scheme: Scheme,
-        params: SimParams,
-        state: &StepState,
-        watched: &[u32],
-        batch_cap: usize,
-        workgroup: u32,
-        steps: u64,
-    ) -> Self {
+    /// Uploads the start's step state and prepares the scheme's recording for batches of up to
+    /// `batch_cap` steps.
+    pub fn new(ctx: GpuContext, start: &Start, batch_cap: usize, workgroup: u32) -> Self {
+        let Start { scheme, params, state, watched, steps } = *start;
         let d = &ctx.device;
         let n = state.particles();
         let sizes = sizes(&params, n, batch_cap);
@@ -328,11 +324,7 @@ impl GpuEngine {
 
     /// One step (slot 0 of the batch buffers) submitted op by op, with `seen(op, read)` after
     /// each, where `read(name)` reads a field as it is then (the per-dispatch twin test).
-    pub fn step_observed(
-        &mut self,
-        body: Vector,
-        seen: &mut dyn FnMut(&Op, &dyn Fn(&str) -> Vec<u8>),
-    ) -> Result<(), String> {
+    pub fn step_observed(&mut self, body: Vector, seen: &mut dyn FnMut(&Op, FieldReader)) -> Result<(), String> {
         self.write_uniforms(&[body]);
         let mut enc = self.ctx.device.create_command_encoder(&Default::default());
         self.clear_batch_outputs(&mut enc);
