@@ -62,7 +62,7 @@ pub struct SimParams {
     pub density_max: f32,
 }
 
-/// The per-step uniform of the GPU passes (twin of `Step` in shaders/prelude.wgsl): the body
+/// The per-step uniform of the GPU passes (twin of `Step` in passes/params.wgsl): the body
 /// force, the first-step flag of the leap-frog and the step's slot in the batch buffers.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]

@@ -1,4 +1,4 @@
-// Twin of src/cpu/grid_scan.rs: exclusive prefix sum, multi-level. `scan_blocks` scans each
+// Twin of src/passes/grid_scan.rs: exclusive prefix sum, multi-level. `scan_blocks` scans each
 // block of 256 elements and writes the block totals; the totals are scanned the same way, level
 // by level, and `add_offsets` adds each block's scanned total back. Integer arithmetic: exact.
 
