@@ -1,4 +1,4 @@
-//! The body force of the tank frame (DESIGN.md §1): gravity and the inertial force of the
+//! The body force of the tank frame (docs/design.md): gravity and the inertial force of the
 //! shaking, evaluated on the host (in f64) for every step.
 //!
 //! - sinusoid: the tank is displaced by X = A sin(ω (t − t_s)) from t_s = `time.settling`, so the

@@ -1,5 +1,5 @@
 //! From raw per-step probe values (`passes::probes`, on either engine) to what the paper
-//! measures (DESIGN.md §2): wall pressures smoothed in time by a centred rectangular window,
+//! measures (docs/design.md): wall pressures smoothed in time by a centred rectangular window,
 //! wall loads, wave heights at the walls and the free-surface slope.
 //!
 //! - Wall pressure: the eq (23)-smoothed pressure of the nearest fluid particle, averaged over

@@ -1,4 +1,4 @@
-//! The multi-level exclusive scan (twin: `cpu::grid_scan`), for any length the adapter allows.
+//! The multi-level exclusive scan (twin: `passes::grid_scan`), for any length the adapter allows.
 
 use super::pipelines::Pass;
 use wgpu::util::DeviceExt;
