@@ -117,7 +117,7 @@ impl GpuEngine {
             mapped_at_creation: false,
         });
         let passes = compile(d, &scheme, workgroup);
-        let scan = scan_for(d, &scheme, &passes, &fields, sizes.cells as u32 + 1);
+        let scan = scan_for(d, &passes, &fields, sizes.cells as u32 + 1);
         let domains = Domains {
             particles: n as u32,
             cells: sizes.cells as u32,
@@ -361,10 +361,9 @@ fn compile(device: &wgpu::Device, scheme: &Scheme, workgroup: u32) -> Vec<Pass> 
     defs.into_iter().map(|d| Pass::new(device, d, workgroup)).collect()
 }
 
-/// The scan's level buffers and bind groups, for the scheme's scan pass if it has one.
-fn scan_for(device: &wgpu::Device, scheme: &Scheme, passes: &[Pass], fields: &FieldBuffers, n: u32) -> Option<GpuScan> {
+/// The scan's level buffers and bind groups, for the scan pass if the recording has one.
+fn scan_for(device: &wgpu::Device, passes: &[Pass], fields: &FieldBuffers, n: u32) -> Option<GpuScan> {
     let pass = passes.iter().find(|p| p.def.form == GpuForm::Scan)?;
-    let _ = scheme;
     let [input, output] = [pass.def.bindings[0].name, pass.def.bindings[1].name];
     Some(GpuScan::new(device, pass, n, fields.get(input, 0), fields.get(output, 0)))
 }
