@@ -9,7 +9,7 @@ use crate::engine::cpu::CpuEngine;
 use crate::engine::gpu::{self, GpuEngine};
 use crate::excitation::{Forcing, gravity};
 use crate::faults::Fault;
-use crate::fields::{Array, StepState};
+use crate::fields::StepState;
 use crate::params::{ProbeLayout, SimParams};
 use crate::passes::probes::StepProbes;
 use crate::probes::Columns;
@@ -131,7 +131,7 @@ impl Simulation {
                 return Err(format!("the checkpoint holds {} particles, the case {}", s.particles(), setup.pos.len()));
             }
             Some((s, k)) => (s.clone(), k),
-            None => (initial_state(&setup), 0),
+            None => ((ono2007::SCHEME.initial_state)(setup.pos.clone(), setup.vel.clone(), setup.kind.clone()), 0),
         };
         let start = Start { scheme: ono2007::SCHEME, params, state: &state, watched: &watched, steps };
         let (backend, backend_note) = open_engine(&start, choice)?;
@@ -202,17 +202,6 @@ impl Simulation {
     pub fn fluid_mass(&self) -> f64 {
         self.n_fluid as f64 * self.params.mass as f64
     }
-}
-
-/// The step state of the initial particles: at rest, v_{−½} = v₀ = 0.
-pub fn initial_state(setup: &Setup) -> StepState {
-    let fields = vec![
-        ("pos", Array::Vector(setup.pos.clone())),
-        ("vel", Array::Vector(setup.vel.clone())),
-        ("vpred", Array::Vector(setup.vel.clone())),
-        ("kind", Array::U32(setup.kind.clone())),
-    ];
-    StepState { fields }
 }
 
 fn gpu_engine(

@@ -161,6 +161,9 @@ fn assert_probe_outputs(out: &[(&str, Vec<u8>)], probes: &StepProbes, cpu: &CpuE
     let partials = kinetic_energy_partials(cpu.field("vpred"), cpu.field("kind"));
     assert_eq!(bits(&energy[..REDUCE]), bits(&partials), "{when}: probes (energy partial sums)");
     assert_eq!(energy[REDUCE].to_bits(), (probes.kinetic_energy as f32).to_bits(), "{when}: probes (energy)");
+    // The CPU's twins returned no fault: no fault word may be set on the GPU either.
+    let faults: Vec<u32> = bytemuck::pod_collect_to_vec(get("faults"));
+    assert!(faults.iter().all(|&w| w == 0), "{when}: fault words {faults:?}");
 }
 
 fn assert_same_probes(g: &[StepProbes], c: &[StepProbes], when: &str) {

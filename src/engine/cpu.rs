@@ -60,6 +60,7 @@ impl CpuEngine {
     /// From the start's step state (the initial particles or a checkpoint).
     pub fn new(start: &Start) -> Self {
         let Start { scheme, params, state, watched, steps } = *start;
+        scheme.recording.check(scheme.fields).expect("a scheme's recording is consistent (tested)");
         let n = state.particles();
         let sizes = Sizes {
             particles: n as u64,
@@ -92,19 +93,15 @@ impl CpuEngine {
 
     /// The paper's scheme on bare particles (id order), no probes: for tests and diagnostics.
     pub fn from_particles(params: SimParams, pos: Vec<Vector>, vel: Vec<Vector>, kind: Vec<u32>) -> Self {
-        let fields = vec![
-            ("pos", Array::Vector(pos)),
-            ("vel", Array::Vector(vel.clone())),
-            ("vpred", Array::Vector(vel)),
-            ("kind", Array::U32(kind)),
-        ];
-        let state = StepState { fields };
-        Self::new(&Start { scheme: crate::schemes::ono2007::SCHEME, params, state: &state, watched: &[], steps: 0 })
+        let scheme = crate::schemes::ono2007::SCHEME;
+        let state = (scheme.initial_state)(pos, vel, kind);
+        Self::new(&Start { scheme, params, state: &state, watched: &[], steps: 0 })
     }
 
     /// Advances the pending step, then computes the next one at the new positions (no probes).
     pub fn compute(&mut self, body: Vector) -> Result<(), Fault> {
         self.advance_with(&mut |_, _| {});
+        self.lists.fresh = false;
         let mut unused = StepProbes::default();
         self.run(self.scheme.recording.compute, body, &mut unused, &mut |_, _| {})?;
         self.pending = true;
@@ -160,6 +157,7 @@ impl CpuEngine {
     ) -> Result<(), Fault> {
         let rec = self.scheme.recording;
         self.advance_with(seen);
+        self.lists.fresh = false;
         self.run(rec.compute, body, probes, seen)?;
         self.pending = true;
         self.run(rec.probe, body, probes, seen)?;

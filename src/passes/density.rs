@@ -35,6 +35,7 @@ fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
                     *o = density_at(a.params, &mut rec, i, pos[i]);
                 }
             });
+            lists.fresh = true;
         }
     }
     a.arrays.put("rho_sum", rho_sum);

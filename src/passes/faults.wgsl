@@ -1,4 +1,4 @@
-// `#import faults`: blow-up detection without a per-step read-back (twin: src/engine/faults.rs).
+// `#import faults`: blow-up detection without a per-step read-back (twin: src/faults.rs).
 // Faults per step slot, each atomicMax(id + 1) of the particles concerned (0: none).
 const FAULT_OUTSIDE: u32 = 0u;
 const FAULT_DENSITY: u32 = 1u;

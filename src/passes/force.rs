@@ -7,7 +7,7 @@
 //! step by the host, so that shaders never evaluate a forcing function). Wall particles do not
 //! move: their acceleration is zero.
 
-use super::neighbours::{GridFeed, ListFeed, Neighbours, for_each_particle};
+use super::neighbours::{GridFeed, ListFeed, NeighbourLists, Neighbours, for_each_particle};
 use super::{Domain, GpuForm, PassDef, TwinArgs, entry, read, write};
 use crate::dim::{Stress, Vector, vector};
 use crate::faults::{self, Fault};
@@ -57,7 +57,7 @@ fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
         stress: arr.get("stress"),
         body: vector(a.step.body_x, a.step.body_y),
     };
-    match a.lists.as_deref() {
+    match NeighbourLists::if_fresh(a.lists.as_deref_mut()).map(|l| &*l) {
         None => {
             for_each_particle(&mut acc, GridFeed::new(x.p, arr.get("cell_start"), x.pos), |i, n| particle(&x, n, i))
         }

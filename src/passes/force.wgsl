@@ -62,7 +62,7 @@ fn force(@builtin(global_invocation_id) gid: vec3<u32>) {
         }
     }
     let a = Vector(ax + S.body_x, ay + S.body_y);
-    // Blow-up detection (twin: engine::faults::acceleration_fault).
+    // Blow-up detection (twin: faults (src/faults.rs)::acceleration_fault).
     if (not_finite(a.x) || not_finite(a.y)) {
         atomicMax(&faults[S.slot * FAULTS + FAULT_NONFINITE], id[i] + 1u);
     }

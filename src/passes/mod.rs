@@ -140,6 +140,7 @@ pub const ALL: &[&PassDef] = &[
     &cell_sort::PASS,
     &gather::GATHER_VECTOR,
     &gather::GATHER_U32,
+    &gather::GATHER_F32,
     &gather::GATHER_ID,
     &density::PASS,
     &surface_eos_strain::PASS,

@@ -109,10 +109,19 @@ pub struct NeighbourLists {
     pub blocks: Vec<ListBlock>,
     /// mⱼ/ρⱼ of the summed densities, once per particle (the twin divides per pair: same bits).
     pub vol: Vec<f32>,
+    /// Recorded at this step's positions: the CPU engine clears it whenever positions may have
+    /// moved (before every compute phase), the recording pass sets it; a pass replays the lists
+    /// only when it is set, and otherwise walks the grid.
+    pub fresh: bool,
 }
 
 impl NeighbourLists {
-    /// One block per `BLOCK` particles, each emptied.
+    /// The lists if they were recorded at this step's positions.
+    pub fn if_fresh(lists: Option<&mut NeighbourLists>) -> Option<&mut NeighbourLists> {
+        lists.filter(|l| l.fresh)
+    }
+
+    /// One block per `BLOCK` particles, each emptied (the caller records them and sets `fresh`).
     pub fn reset(&mut self, n: usize) -> &mut [ListBlock] {
         self.blocks.resize_with(n.div_ceil(BLOCK), ListBlock::default);
         &mut self.blocks

@@ -7,7 +7,7 @@
 //! It reads the summed densities of `density` for every neighbour (never the reset ones of this
 //! pass) and writes ρ after the reset and the stress packed as (σxx, σyy, σxy, p).
 
-use super::neighbours::{GridFeed, ListFeed, Neighbours, for_each_particle2};
+use super::neighbours::{GridFeed, ListFeed, NeighbourLists, Neighbours, for_each_particle2};
 use super::{Domain, GpuForm, PassDef, TwinArgs, entry, read, write};
 use crate::dim::{Stress, Vector};
 use crate::faults::{self, Fault};
@@ -38,7 +38,7 @@ fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
     let mut rho = a.arrays.take::<f32>("rho");
     let mut stress = a.arrays.take::<Stress>("stress");
     let (pos, vpred, rho_sum) = (a.arrays.get("pos"), a.arrays.get("vpred"), a.arrays.get::<f32>("rho_sum"));
-    match a.lists.as_deref_mut() {
+    match NeighbourLists::if_fresh(a.lists.as_deref_mut()) {
         None => {
             let vol = |j: usize| p.mass / rho_sum[j];
             let grid = GridFeed::new(p, a.arrays.get("cell_start"), pos);

@@ -75,7 +75,7 @@ fn surface_eos_strain(@builtin(global_invocation_id) gid: vec3<u32>) {
     let vxx = 2.0 * dxx - third;
     let vyy = 2.0 * dyy - third;
     let vxy = dxy + dyx;
-    // Blow-up detection (twin: engine::faults::density_out_of_band).
+    // Blow-up detection (twin: faults (src/faults.rs)::density_out_of_band).
     let ratio = r_i * P.inv_rho0;
     if (not_finite(ratio) || ratio < P.density_min || ratio > P.density_max) {
         atomicMax(&faults[S.slot * FAULTS + FAULT_DENSITY], id[i] + 1u);

@@ -4,7 +4,8 @@
 pub mod ono2007;
 pub mod recording;
 
-use crate::fields::FieldDecl;
+use crate::dim::Vector;
+use crate::fields::{FieldDecl, StepState};
 use recording::Recording;
 
 /// A scheme as the engines run it.
@@ -13,4 +14,7 @@ pub struct Scheme {
     pub name: &'static str,
     pub fields: &'static [FieldDecl],
     pub recording: Recording,
+    /// The step state of particles at rest before the first step, from positions, velocities
+    /// and kinds by id: every checkpointed field of `fields`.
+    pub initial_state: fn(Vec<Vector>, Vec<Vector>, Vec<u32>) -> StepState,
 }

@@ -3,6 +3,8 @@
 //! viscosity, leap-frog.
 
 use super::Scheme;
+use crate::dim::Vector as Vec2;
+use crate::fields::{Array, StepState};
 use crate::fields::{
     Elem::{F32, Stress, U32, Vector},
     Extent::{BatchColumns, BatchFaults, BatchWatched, Cells, CellsPlusOne, EnergySums, Particles, Watched},
@@ -74,4 +76,15 @@ pub const RECORDING: Recording = Recording {
     probe: &[Op::Dispatch(&probes::PASS)],
 };
 
-pub const SCHEME: Scheme = Scheme { name: "ono2007", fields: FIELDS, recording: RECORDING };
+/// Before the first step v_{−½} = v₀: the predicted velocity starts as the velocity.
+fn initial_state(pos: Vec<Vec2>, vel: Vec<Vec2>, kind: Vec<u32>) -> StepState {
+    let fields = vec![
+        ("pos", Array::Vector(pos)),
+        ("vel", Array::Vector(vel.clone())),
+        ("vpred", Array::Vector(vel)),
+        ("kind", Array::U32(kind)),
+    ];
+    StepState { fields }
+}
+
+pub const SCHEME: Scheme = Scheme { name: "ono2007", fields: FIELDS, recording: RECORDING, initial_state };

@@ -97,6 +97,7 @@ impl GpuEngine {
     /// `batch_cap` steps.
     pub fn new(ctx: GpuContext, start: &Start, batch_cap: usize, workgroup: u32) -> Self {
         let Start { scheme, params, state, watched, steps } = *start;
+        scheme.recording.check(scheme.fields).expect("a scheme's recording is consistent (tested)");
         let d = &ctx.device;
         let n = state.particles();
         let sizes = sizes(&params, n, batch_cap);
@@ -353,7 +354,7 @@ fn compile(device: &wgpu::Device, scheme: &Scheme, workgroup: u32) -> Vec<Pass> 
     let mut defs: Vec<&'static PassDef> = Vec::new();
     for op in scheme.recording.ops() {
         if let Some(p) = op.pass()
-            && !defs.iter().any(|d| std::ptr::eq(*d, p))
+            && !defs.iter().any(|d| d.name == p.name)
         {
             defs.push(p);
         }

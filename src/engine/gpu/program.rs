@@ -85,7 +85,7 @@ impl Program {
 
 /// Index of a pass among the compiled ones.
 pub fn pass_index(passes: &[Pass], def: &crate::passes::PassDef) -> usize {
-    passes.iter().position(|p| std::ptr::eq(p.def, def)).expect("every pass of the recording is compiled")
+    passes.iter().position(|p| p.def.name == def.name).expect("every pass of the recording is compiled")
 }
 
 fn prepare(cx: &Context, op: &'static Op, par: &mut [usize]) -> Step {
