@@ -92,7 +92,7 @@ impl SweepBackend {
         match self {
             SweepBackend::Auto => BackendChoice::Auto { adapter: None },
             SweepBackend::Gpu => {
-                BackendChoice::Gpu { adapter: None, profile: false, workgroup: crate::gpu::DEFAULT_WORKGROUP }
+                BackendChoice::Gpu { adapter: None, profile: false, workgroup: crate::engine::gpu::DEFAULT_WORKGROUP }
             }
             SweepBackend::Cpu => BackendChoice::Cpu,
         }
