@@ -1,7 +1,7 @@
 //! Adapter and device selection.
 //!
-//! `auto` takes a hardware GPU when wgpu sees one (and otherwise the caller falls back to the CPU
-//! backend); `gpu` takes the best adapter there is, software ones included (Mesa lavapipe on
+//! `auto` takes a hardware GPU when wgpu sees one on Vulkan, Metal or DX12 (GL is not probed;
+//! otherwise the caller falls back to the CPU backend); `gpu` takes the best adapter there is, software ones included (Mesa lavapipe on
 //! Vulkan, llvmpipe on GL), which is how tests and CI exercise the shaders. `--adapter NAME`
 //! picks the first adapter whose name or backend contains NAME (case-insensitive), e.g. `gl`.
 
@@ -27,14 +27,28 @@ impl GpuContext {
     }
 }
 
-fn instance() -> wgpu::Instance {
+/// An instance of the given backends only: a backend left out is never initialised.
+fn instance(backends: Backends) -> wgpu::Instance {
     let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
-    desc.backends = Backends::VULKAN | Backends::GL | Backends::METAL | Backends::DX12;
+    desc.backends = backends;
     wgpu::Instance::new(desc)
 }
 
+/// The backends wgpu may look at: Vulkan, Metal and DX12, and GL only when `with_gl`. `auto`
+/// probes without GL: initialising EGL (Mesa, libglvnd) and tearing it down at exit while other
+/// threads still run crashed the process after the run had completed (upstream wgpu #4285). A GPU
+/// with only a GL driver is used with `--backend gpu` or `--adapter gl`; `auto` takes the CPU there.
+fn backends(with_gl: bool) -> Backends {
+    let primary = Backends::VULKAN | Backends::METAL | Backends::DX12;
+    if with_gl { primary | Backends::GL } else { primary }
+}
+
+fn adapters_of(backends: Backends) -> Vec<Adapter> {
+    pollster::block_on(instance(backends).enumerate_adapters(backends))
+}
+
 fn adapters() -> Vec<Adapter> {
-    pollster::block_on(instance().enumerate_adapters(Backends::all()))
+    adapters_of(backends(true))
 }
 
 /// One line per adapter wgpu sees: name, backend, device type, driver.
@@ -107,7 +121,8 @@ pub fn open(
     max_binding: u64,
     want_timestamps: bool,
 ) -> Result<GpuContext, String> {
-    let mut all = adapters();
+    // `auto` (hardware_only) without an adapter name never initialises GL (see `backends`).
+    let mut all = adapters_of(backends(!hardware_only || name.is_some()));
     if all.is_empty() {
         return Err("wgpu sees no adapter (no GPU driver and no software Vulkan/GL): use --backend cpu".into());
     }
