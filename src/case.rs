@@ -417,7 +417,7 @@ impl Case {
     /// Reads, overrides and validates a case file.
     pub fn load(path: &Path, overrides: &[String]) -> Result<LoadedCase, CaseError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| CaseError {
+        let text = crate::records::read_regular_text(path, MAX_CASE_BYTES).map_err(|e| CaseError {
             file: file.clone(),
             line: None,
             field: String::new(),
@@ -429,7 +429,10 @@ impl Case {
             let p = Path::new(&f);
             if p.is_relative() {
                 let base = path.parent().unwrap_or(Path::new("."));
-                loaded.case.excitation.file = Some(base.join(p).display().to_string());
+                let joined = base.join(p);
+                // Absolute, so that a checkpoint resumed from another directory finds the same file.
+                let abs = std::path::absolute(&joined).unwrap_or(joined);
+                loaded.case.excitation.file = Some(abs.display().to_string());
             }
         }
         loaded.check_record()?;
@@ -444,20 +447,24 @@ impl Case {
             case
         } else {
             let mut table: toml::Table = toml::from_str(text).map_err(|e| toml_error(file, text, &e))?;
+            let mut seen = std::collections::BTreeSet::new();
+            let mut case = case;
             for o in overrides {
-                apply_override(&mut table, o).map_err(|(field, message)| CaseError {
+                let set_err = |field: String, message: String| CaseError {
                     file: format!("--set {o}"),
                     line: None,
                     field,
                     message,
-                })?;
+                };
+                let key = o.split_once('=').map_or(o.as_str(), |(k, _)| k).trim().to_string();
+                if !seen.insert(key.clone()) {
+                    return Err(set_err(key, "is given twice with --set: give each key once".into()));
+                }
+                apply_override(&mut table, o).map_err(|(field, message)| set_err(field, message))?;
+                // Each override is checked on its own, so that an error names it and its field.
+                case = Case::deserialize(table.clone()).map_err(|e| set_err(key.clone(), e.message().to_string()))?;
             }
-            Case::deserialize(table).map_err(|e| CaseError {
-                file: format!("{file} with --set {}", overrides.join(" ")),
-                line: None,
-                field: String::new(),
-                message: e.message().to_string(),
-            })?
+            case
         };
         let loaded = LoadedCase { case, file: file.to_string(), text: text.to_string(), overrides: overrides.to_vec() };
         loaded.case.validate().map_err(|(field, message)| loaded.error(&field, message))?;
@@ -581,6 +588,15 @@ impl Case {
                 ),
             );
         }
+        // Fluid and wall particles together lie within the tank and its wall layers.
+        let layers = 2.0 * self.tank.wall_layers.min(8) as f64;
+        let sites = ((self.tank.width / dx).round() + layers) * ((self.tank.height / dx).round() + layers);
+        if sites > MAX_PARTICLES as f64 {
+            return err(
+                "particles.spacing",
+                format!("{dx} m gives up to {sites:.0} fluid and wall particles, more than the limit {MAX_PARTICLES}"),
+            );
+        }
         let s = &self.scheme;
         if !(s.h_over_dx.is_finite() && s.h_over_dx >= 1.0 && s.h_over_dx <= 4.0) {
             return err(
@@ -653,6 +669,9 @@ impl Case {
         }
         let dt = self.dt();
         let steps = (t.end / dt).round();
+        if steps < 1.0 {
+            return err("time.end", format!("{} s at dt = {dt} s is 0 steps: the run would compute nothing", t.end));
+        }
         if steps > MAX_STEPS {
             return err(
                 "time.end",
@@ -720,6 +739,7 @@ impl Case {
                 }
             }
         }
+        self.check_single_precision()?;
         let o = &self.output;
         if o.directory.trim().is_empty() {
             return err("output.directory", "must not be empty".into());
@@ -759,6 +779,72 @@ impl Case {
             );
         }
         Ok(())
+    }
+
+    /// The solver computes in f32: every input and the derived quantities it uses must be finite
+    /// and (when not zero) normal numbers there, or they turn into 0 or ∞ on the device.
+    fn check_single_precision(&self) -> Result<(), (String, String)> {
+        let dx = self.particles.spacing;
+        let p_max = self.scheme.b * self.scheme.density_band[1].max(1.0).powi(self.scheme.gamma as i32);
+        let values = [
+            ("gravity", self.gravity),
+            ("tank.width", self.tank.width),
+            ("tank.height", self.tank.height),
+            ("fluid.depth", self.fluid.depth),
+            ("fluid.density", self.fluid.density),
+            ("fluid.viscosity", self.fluid.viscosity),
+            ("particles.spacing", dx),
+            ("scheme.alpha_pi", self.scheme.alpha_pi),
+            ("scheme.beta_pi", self.scheme.beta_pi),
+            ("scheme.eta", self.scheme.eta),
+            ("scheme.b", self.scheme.b),
+            ("scheme.b", p_max),
+            ("fluid.density", self.scheme.b / self.fluid.density),
+            ("fluid.density", self.fluid.density * dx * dx),
+            ("scheme.b", self.acoustic_speed() * self.acoustic_speed()),
+            ("time.dt", self.dt()),
+            ("excitation.amplitude", self.excitation.amplitude.unwrap_or(0.0)),
+            (
+                "excitation.amplitude",
+                self.excitation.amplitude.unwrap_or(0.0) * self.excitation.omega.unwrap_or(0.0).powi(2),
+            ),
+            ("excitation.scale", self.excitation.scale.unwrap_or(1.0)),
+        ];
+        for (field, v) in values {
+            if !f32_representable(v) {
+                return Err((
+                    field.to_string(),
+                    format!(
+                        "{} (or a quantity derived from it, {v:e}) is not allowed: the solver computes in single precision, where it would be 0 or ∞ (allowed magnitudes {:e} … {:e})",
+                        self.value_of(field),
+                        f32::MIN_POSITIVE,
+                        f32::MAX
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The value of a field named in a single-precision error.
+    fn value_of(&self, field: &str) -> String {
+        match field {
+            "gravity" => self.gravity.to_string(),
+            "tank.width" => self.tank.width.to_string(),
+            "tank.height" => self.tank.height.to_string(),
+            "fluid.depth" => self.fluid.depth.to_string(),
+            "fluid.density" => self.fluid.density.to_string(),
+            "fluid.viscosity" => self.fluid.viscosity.to_string(),
+            "particles.spacing" => self.particles.spacing.to_string(),
+            "scheme.alpha_pi" => self.scheme.alpha_pi.to_string(),
+            "scheme.beta_pi" => self.scheme.beta_pi.to_string(),
+            "scheme.eta" => self.scheme.eta.to_string(),
+            "scheme.b" => self.scheme.b.to_string(),
+            "time.dt" => self.dt().to_string(),
+            "excitation.amplitude" => format!("{:?}", self.excitation.amplitude),
+            "excitation.scale" => format!("{:?}", self.excitation.scale),
+            _ => String::new(),
+        }
     }
 
     /// The speed of sound that bounds the time step, c₀ = √(γB/ρ0).
@@ -806,6 +892,16 @@ impl Case {
 
 /// Upper bound on lattice sites in a tank: a small file must not ask for a huge allocation.
 pub const MAX_LATTICE_CELLS: f64 = 64.0e6;
+/// Upper bound on fluid and wall particles together (the wall layers count too).
+pub const MAX_PARTICLES: usize = 64_000_000;
+/// Upper bound on the size of a case file, bytes.
+pub const MAX_CASE_BYTES: u64 = 16 << 20;
+
+/// Whether `v` survives the conversion to f32: finite, and 0 or at least the smallest normal.
+pub fn f32_representable(v: f64) -> bool {
+    v.is_finite() && (v == 0.0 || (v.abs() >= f32::MIN_POSITIVE as f64 && v.abs() <= f32::MAX as f64))
+}
+
 /// Upper bound on the number of steps of one run.
 pub const MAX_STEPS: f64 = 1.0e9;
 
@@ -815,12 +911,64 @@ impl LoadedCase {
         if self.case.excitation.kind != ExcitationKind::Record {
             return Ok(());
         }
-        crate::excitation::Forcing::from_case(&self.case).map(|_| ()).map_err(|e| CaseError {
+        let forcing = crate::excitation::Forcing::from_case(&self.case).map_err(|e| CaseError {
             file: e.file.clone(),
             line: e.line,
             field: "excitation.file".into(),
             message: format!("{} (the record named in {})", e.message, self.file),
-        })
+        })?;
+        if let crate::excitation::Forcing::Record { record, scale, .. } = &forcing {
+            let peak = record.a.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+            if !f32_representable(peak * scale) || !f32_representable(peak) {
+                return Err(self.error(
+                    "excitation.scale",
+                    format!(
+                        "the record's peak acceleration {peak:e} m/s² times scale {scale} is {:e} m/s²: not a single-precision number (at most {:e})",
+                        peak * scale,
+                        f32::MAX
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// What a run would otherwise do without a word: round an output interval to whole steps,
+    /// ignore a Courant number under a fixed dt.
+    pub fn warnings(&self) -> Vec<String> {
+        let c = &self.case;
+        let mut w = Vec::new();
+        let written = |key: &str| {
+            line_of_key(&self.text, key).is_some_and(|l| {
+                self.text
+                    .lines()
+                    .nth(l - 1)
+                    .is_some_and(|t| t.trim_start().starts_with(key.rsplit('.').next().unwrap_or(key)))
+            }) || self.overrides.iter().any(|o| o.split('=').next().map(str::trim) == Some(key))
+        };
+        if matches!(c.time.dt, TimeStep::Fixed(_)) && written("time.cfl") {
+            w.push(format!(
+                "{}: time.cfl = {} has no effect: time.dt is a fixed {} s (time.cfl applies to dt = \"cfl\")",
+                self.file,
+                c.time.cfl,
+                c.dt()
+            ));
+        }
+        let dt = c.dt();
+        let mut rounded = |field: &str, interval: f64, steps: u64| {
+            let actual = steps as f64 * dt;
+            if (actual - interval).abs() > 1e-9 * interval.abs().max(dt) {
+                w.push(format!(
+                    "{}: {field} = {interval} s is not a whole number of steps of {dt:e} s: it is rounded to {steps} steps = {actual} s",
+                    self.file
+                ));
+            }
+        };
+        rounded("output.timeseries_interval", c.output.timeseries_interval, c.output_every());
+        if let Some(k) = c.snapshot_every() {
+            rounded("output.snapshot_interval", c.output.snapshot_interval, k);
+        }
+        w
     }
 
     /// An error about `field`, pointing at its line when the file writes it.

@@ -35,6 +35,12 @@ pub fn step_limits(case: &Case, max_force: f64) -> StepLimits {
 pub fn check(case: &Case, gpu_adapter: Option<Option<&str>>) -> Result<String, String> {
     let forcing = Forcing::from_case(case).map_err(|e| e.to_string())?;
     let setup = Setup::from_case(case);
+    if setup.n_fluid == 0 {
+        return Err(format!(
+            "case {}: no fluid particle is set up (do the baffles or fluid.blocks cover the whole fill?)",
+            case.name
+        ));
+    }
     let n = setup.pos.len();
     let dt = case.dt();
     let steps = case.steps();

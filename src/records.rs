@@ -86,22 +86,10 @@ impl Record {
     /// acceleration; the time is the first column. `units` applies to CSV (AT2 and K-NET say theirs).
     pub fn read(path: &Path, format: RecordFormat, column: Option<&str>, units: Units) -> Result<Record, RecordError> {
         let file = path.display().to_string();
-        let meta = std::fs::metadata(path).map_err(|e| RecordError {
+        let text = read_regular_text(path, 512 << 20).map_err(|message| RecordError {
             file: file.clone(),
             line: None,
-            message: format!("cannot read: {e}"),
-        })?;
-        if meta.len() > 512 << 20 {
-            return Err(RecordError {
-                file,
-                line: None,
-                message: format!("{} bytes: larger than the 512 MiB allowed", meta.len()),
-            });
-        }
-        let text = std::fs::read_to_string(path).map_err(|e| RecordError {
-            file: file.clone(),
-            line: None,
-            message: format!("cannot read as text: {e}"),
+            message,
         })?;
         match format {
             RecordFormat::Csv => parse_csv(&file, &text, column, units),
@@ -109,6 +97,28 @@ impl Record {
             RecordFormat::Knet => parse_knet(&file, &text),
         }
     }
+}
+
+/// Reads a text file of at most `cap` bytes: only a regular file (a FIFO or a device such as
+/// /dev/zero is refused before it is opened, so that it cannot block or stream forever), and
+/// never more than `cap` bytes, whatever its reported size.
+pub fn read_regular_text(path: &Path, cap: u64) -> Result<String, String> {
+    use std::io::Read;
+    let meta = std::fs::metadata(path).map_err(|e| format!("cannot read: {e}"))?;
+    if !meta.is_file() {
+        return Err("not a regular file (a directory, FIFO or device is refused)".into());
+    }
+    if meta.len() > cap {
+        return Err(format!("{} bytes: larger than the {} MiB allowed", meta.len(), cap >> 20));
+    }
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    std::fs::File::open(path)
+        .and_then(|f| f.take(cap + 1).read_to_end(&mut bytes))
+        .map_err(|e| format!("cannot read: {e}"))?;
+    if bytes.len() as u64 > cap {
+        return Err(format!("larger than the {} MiB allowed", cap >> 20));
+    }
+    String::from_utf8(bytes).map_err(|e| format!("cannot read as text: {e}"))
 }
 
 fn err(file: &str, line: usize, message: impl Into<String>) -> RecordError {
