@@ -1,72 +1,145 @@
 //! `checkpoint.bin`: everything a run needs to continue bit-identically — the case, the step, the
 //! particle state at a step boundary, the probe history of the time window, the output rows still
-//! waiting for their window, the VTK index and the lengths of the CSV files at that moment.
+//! waiting for their window, the VTK index and the lengths and checksums of the CSV files at that
+//! moment.
 //!
-//! Layout: the 8 bytes `SLOSHCK1`, a little-endian u64 header length, the header as JSON, then
-//! positions, half-step velocities and predicted velocities (f32 pairs) and kinds (u32), by id.
-//! Written to a temporary file and renamed into place.
+//! Layout: the 8 bytes `SLOSHCK2`, a little-endian u64 header length, the header as JSON, the
+//! particle state (`encode_state`), and a little-endian u64 FNV-1a checksum of every byte before
+//! it. Written to a temporary file and renamed into place. `read` checks the layout and the
+//! checksum; what the header says is checked against the case and the run directory by
+//! `crate::run` before any file is touched.
 
 use crate::backend::BoundaryState;
 use crate::case::Case;
 use serde::{Deserialize, Serialize};
+use std::io::Read;
 use std::path::Path;
 
 pub const FILE: &str = "checkpoint.bin";
-pub const VERSION: u32 = 1;
-const MAGIC: &[u8; 8] = b"SLOSHCK1";
+pub const VERSION: u32 = 2;
+const MAGIC: &[u8; 8] = b"SLOSHCK2";
+/// Bytes of one particle in the payload: position, v_{n−½}, vₙ (f32 pairs) and kind (u32).
+pub const PARTICLE_BYTES: usize = 28;
+/// The largest header read, bytes (the time window and pending rows of the largest case are
+/// far smaller).
+const MAX_HEADER: u64 = 256 << 20;
 
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub struct Header {
     pub version: u32,
+    /// The run this checkpoint belongs to (the id in the run directory's manifest).
+    pub run_id: u64,
     pub case_file: String,
     pub overrides: Vec<String>,
     pub case: Case,
+    /// The resolved time step, s: the step count means t = step · dt only at this dt.
+    pub dt: f64,
     /// Steps done: the state is at t = step · dt, before that step is computed.
     pub step: u64,
+    pub n_particles: u64,
     pub window: Vec<(u64, Vec<f32>)>,
     /// The output rows waiting for their time window (the run's own type, kept as JSON).
     pub pending: serde_json::Value,
     pub vtk_index: Vec<(f64, String, String)>,
     pub timeseries_len: u64,
+    pub timeseries_hash: u64,
     pub wall_pressure_len: u64,
+    pub wall_pressure_hash: u64,
+    /// FNV-1a of the record file, for a record excitation.
+    pub record_hash: Option<u64>,
 }
 
-pub fn write(path: &Path, header: &Header, state: &BoundaryState) -> Result<(), String> {
-    let json = serde_json::to_vec(header).map_err(|e| e.to_string())?;
-    let mut buf = Vec::with_capacity(16 + json.len() + state.pos.len() * 28);
-    buf.extend_from_slice(MAGIC);
-    buf.extend_from_slice(&(json.len() as u64).to_le_bytes());
-    buf.extend_from_slice(&json);
+/// 64-bit FNV-1a: a checksum against truncation and bit rot (not against a forger).
+pub fn fnv1a(bytes: &[u8]) -> u64 {
+    fnv1a_continue(0xcbf2_9ce4_8422_2325, bytes)
+}
+
+/// FNV-1a of the bytes hashed into `h` followed by `bytes` (the hash is its own running state).
+pub fn fnv1a_continue(mut h: u64, bytes: &[u8]) -> u64 {
+    for &b in bytes {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+/// The particle state as bytes: positions, half-step velocities, predicted velocities, kinds.
+pub fn encode_state(state: &BoundaryState) -> Vec<u8> {
+    let mut buf = Vec::with_capacity(state.pos.len() * PARTICLE_BYTES);
     for a in [&state.pos, &state.vel, &state.vpred] {
         buf.extend_from_slice(bytemuck::cast_slice(a));
     }
     buf.extend_from_slice(bytemuck::cast_slice(&state.kind));
-    let tmp = path.with_extension("bin.tmp");
-    std::fs::write(&tmp, &buf)
-        .and_then(|_| std::fs::rename(&tmp, path))
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))
+    buf
 }
 
-pub fn read(path: &Path) -> Result<(Header, BoundaryState), String> {
-    let bad = |m: &str| format!("{}: {m}", path.display());
-    let data = std::fs::read(path)
-        .map_err(|e| format!("cannot read {}: {e} (is this a run directory with a checkpoint?)", path.display()))?;
-    if data.len() < 16 || &data[..8] != MAGIC {
-        return Err(bad("not a sloshsph checkpoint"));
+/// The inverse of `encode_state` for `n` particles (Err: the payload has another length).
+pub fn decode_state(bytes: &[u8], n: usize) -> Result<BoundaryState, String> {
+    if n.checked_mul(PARTICLE_BYTES) != Some(bytes.len()) {
+        return Err(format!("{} bytes of particle state, {n} particles need {}", bytes.len(), n * PARTICLE_BYTES));
     }
-    let hl = u64::from_le_bytes(data[8..16].try_into().expect("8 bytes")) as usize;
-    let body = data.get(16..16usize.saturating_add(hl)).ok_or_else(|| bad("truncated header"))?;
-    let header: Header = serde_json::from_slice(body).map_err(|e| bad(&format!("header: {e}")))?;
+    let v2 = |k: usize| -> Vec<[f32; 2]> { bytemuck::pod_collect_to_vec(&bytes[k * 8 * n..(k + 1) * 8 * n]) };
+    Ok(BoundaryState { pos: v2(0), vel: v2(1), vpred: v2(2), kind: bytemuck::pod_collect_to_vec(&bytes[24 * n..]) })
+}
+
+/// The bytes of a checkpoint file.
+pub fn encode(header: &Header, state: &BoundaryState) -> Result<Vec<u8>, String> {
+    let json = serde_json::to_vec(header).map_err(|e| e.to_string())?;
+    let mut buf = Vec::with_capacity(24 + json.len() + state.pos.len() * PARTICLE_BYTES);
+    buf.extend_from_slice(MAGIC);
+    buf.extend_from_slice(&(json.len() as u64).to_le_bytes());
+    buf.extend_from_slice(&json);
+    buf.extend_from_slice(&encode_state(state));
+    let sum = fnv1a(&buf);
+    buf.extend_from_slice(&sum.to_le_bytes());
+    Ok(buf)
+}
+
+pub fn write(path: &Path, header: &Header, state: &BoundaryState) -> Result<(), String> {
+    crate::run_dir::write_atomic(path, &encode(header, state)?)
+}
+
+/// Splits and checks checkpoint bytes: magic, lengths, checksum, header JSON, version, payload.
+pub fn decode(name: &str, data: &[u8]) -> Result<(Header, BoundaryState), String> {
+    let bad = |m: &str| format!("{name}: {m}");
+    if data.len() < 24 || &data[..8] != MAGIC {
+        return Err(bad("not a sloshsph checkpoint of this version (SLOSHCK2)"));
+    }
+    let (body, sum) = data.split_at(data.len() - 8);
+    if fnv1a(body) != u64::from_le_bytes(sum.try_into().expect("8 bytes")) {
+        return Err(bad("checksum mismatch: the file is damaged or was edited"));
+    }
+    let hl = u64::from_le_bytes(body[8..16].try_into().expect("8 bytes"));
+    if hl > (body.len() - 16) as u64 {
+        return Err(bad("truncated header"));
+    }
+    let (json, payload) = body[16..].split_at(hl as usize);
+    let header: Header = serde_json::from_slice(json).map_err(|e| bad(&format!("header: {e}")))?;
     if header.version != VERSION {
         return Err(bad(&format!("version {} (this build reads {VERSION})", header.version)));
     }
-    let rest = &data[16 + hl..];
-    if rest.len() % 28 != 0 {
-        return Err(bad("particle arrays of the wrong length"));
-    }
-    let n = rest.len() / 28;
-    let v2 = |k: usize| -> Vec<[f32; 2]> { bytemuck::pod_collect_to_vec(&rest[k * 8 * n..(k + 1) * 8 * n]) };
-    let state =
-        BoundaryState { pos: v2(0), vel: v2(1), vpred: v2(2), kind: bytemuck::pod_collect_to_vec(&rest[24 * n..]) };
+    let n = usize::try_from(header.n_particles).map_err(|_| bad("n_particles out of range"))?;
+    let state = decode_state(payload, n).map_err(|e| bad(&e))?;
     Ok((header, state))
+}
+
+/// Reads a checkpoint: a regular file of bounded size (never a FIFO or a device), checked by
+/// `decode`.
+pub fn read(path: &Path) -> Result<(Header, BoundaryState), String> {
+    let name = path.display().to_string();
+    let meta = std::fs::metadata(path)
+        .map_err(|e| format!("cannot read {name}: {e} (is this a run directory with a checkpoint?)"))?;
+    let cap = MAX_HEADER + 24 + crate::case::MAX_PARTICLES as u64 * PARTICLE_BYTES as u64;
+    if !meta.is_file() {
+        return Err(format!("{name}: not a regular file"));
+    }
+    if meta.len() > cap {
+        return Err(format!("{name}: {} bytes, more than a checkpoint of the largest case ({cap})", meta.len()));
+    }
+    let mut data = Vec::with_capacity(meta.len() as usize);
+    std::fs::File::open(path)
+        .and_then(|f| f.take(cap + 1).read_to_end(&mut data))
+        .map_err(|e| format!("cannot read {name}: {e}"))?;
+    decode(&name, &data)
 }

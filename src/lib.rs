@@ -4,7 +4,7 @@
 //! Module map (DESIGN.md §3): `case` (schema, overrides, validation) → `setup` (particles) →
 //! `params` (the POD struct every pass reads) → `cpu` (one twin per GPU pass) → `simulation`
 //! (stepping) → `probes` (what the paper measures) → `theory` (Housner, hydrostatics) →
-//! `output` and `run` (files).
+//! `output`, `run`, `run_dir` (who owns the output directory) and `resume` (files).
 
 pub mod backend;
 pub mod bench;
@@ -21,7 +21,9 @@ pub mod plot;
 pub mod probes;
 pub mod records;
 pub mod report;
+pub mod resume;
 pub mod run;
+pub mod run_dir;
 pub mod setup;
 pub mod simulation;
 pub mod study;

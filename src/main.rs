@@ -2,7 +2,7 @@
 
 use clap::{Parser, Subcommand, ValueEnum};
 use sloshsph::case::Case;
-use sloshsph::run::{RunError, RunOptions, run_case};
+use sloshsph::run::{RunOptions, exit, run_case};
 use sloshsph::simulation::BackendChoice;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -161,11 +161,69 @@ enum Command {
 }
 
 /// Loads and validates a case; on error prints it (file, line, field) and gives exit status 2.
+/// Prints the case's warnings.
 fn load_case(path: &std::path::Path, set: &[String]) -> Result<sloshsph::case::LoadedCase, ExitCode> {
-    Case::load(path, set).map_err(|e| {
+    let loaded = Case::load(path, set).map_err(|e| {
         eprintln!("error: {e}");
-        ExitCode::from(2)
-    })
+        ExitCode::from(exit::BAD_INPUT)
+    })?;
+    for w in loaded.warnings() {
+        eprintln!("warning: {w}");
+    }
+    Ok(loaded)
+}
+
+/// `--threads`: from 1 to 4 × the cores (more only slows the run down, and very many threads
+/// cannot start).
+fn thread_count(threads: Option<usize>) -> Result<usize, ExitCode> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let n = threads.unwrap_or(cores);
+    if n == 0 || n > 4 * cores {
+        eprintln!("error: --threads {n} is not allowed: from 1 to {} (4 × the {cores} cores)", 4 * cores);
+        return Err(ExitCode::from(exit::BAD_INPUT));
+    }
+    Ok(n)
+}
+
+fn fail(code: u8, message: impl std::fmt::Display) -> ExitCode {
+    eprintln!("error: {message}");
+    ExitCode::from(code)
+}
+
+/// The first Ctrl-C / SIGTERM asks the run to checkpoint and stop after the current batch; a
+/// second one ends the process at once with 130. Whole-file outputs (checkpoint, summary,
+/// snapshots) are written through a rename, so they are the old or the new file; a CSV may end
+/// in part of a row past the last checkpoint, which `--resume` cuts off.
+fn install_signal_handler() {
+    let handler = || {
+        if sloshsph::run::STOP.swap(true, std::sync::atomic::Ordering::SeqCst) {
+            eprintln!("second interrupt: exiting now (resume from the last checkpoint, if any)");
+            // SAFETY: _exit ends the process without running exit handlers or destructors,
+            // which could run while the other threads still use the libraries they tear down.
+            unsafe { libc::_exit(exit::INTERRUPTED as i32) };
+        }
+    };
+    if let Err(e) = ctrlc::set_handler(handler) {
+        eprintln!("warning: cannot catch Ctrl-C / SIGTERM ({e}); an interrupted run will not checkpoint");
+    }
+}
+
+/// `sloshsph report DIR`, with the report's files recorded in the run's manifest (so that
+/// `--force` removes them) when DIR is a run directory.
+fn report_in(run_dir: &std::path::Path) -> Result<PathBuf, (u8, String)> {
+    let mut owner = match sloshsph::run_dir::RunDir::open(run_dir) {
+        Ok(d) => Some(d),
+        Err(e @ sloshsph::run::RunError::Busy(_)) => return Err((e.exit_code(), e.to_string())),
+        Err(_) => None,
+    };
+    let before = sloshsph::run_dir::listing(run_dir, "report");
+    let res = sloshsph::report::report(run_dir);
+    if let Some(d) = owner.as_mut()
+        && let Err(e) = d.adopt_changed("report", &before)
+    {
+        return Err((e.exit_code(), e.to_string()));
+    }
+    res.map_err(|e| (exit::FAILED, e))
 }
 
 fn main() -> ExitCode {
@@ -188,10 +246,7 @@ fn main() -> ExitCode {
                     print!("{text}");
                     ExitCode::SUCCESS
                 }
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    ExitCode::from(2)
-                }
+                Err(e) => fail(exit::BAD_INPUT, e),
             }
         }
         Command::Adapters => {
@@ -211,16 +266,31 @@ fn main() -> ExitCode {
                 Err(code) => return code,
             };
             if factors.is_empty() || factors.contains(&0) || steps == 0 {
-                eprintln!("error: --factors must be positive integers and --steps at least 1");
-                return ExitCode::from(2);
+                return fail(exit::BAD_INPUT, "--factors must be positive integers and --steps at least 1");
             }
+            if out.exists() || out.with_extension("svg").exists() {
+                return fail(
+                    exit::BAD_INPUT,
+                    format!(
+                        "{} or {} exists: bench does not overwrite; remove it or choose another --out",
+                        out.display(),
+                        out.with_extension("svg").display()
+                    ),
+                );
+            }
+            let threads = match thread_count(threads) {
+                Ok(t) => t,
+                Err(code) => return code,
+            };
             let backends = match backend {
                 BenchWhich::Gpu => vec![BenchBackend::Gpu],
                 BenchWhich::Cpu => vec![BenchBackend::Cpu],
                 BenchWhich::Both => vec![BenchBackend::Gpu, BenchBackend::Cpu],
             };
-            let threads = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())).max(1);
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a thread pool");
+            let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+                Ok(p) => p,
+                Err(e) => return fail(exit::FAILED, format!("cannot start {threads} threads: {e}")),
+            };
             let opts =
                 BenchOptions { backends, factors, steps, warmup, out, adapter, workgroup, cpu_limit_s: cpu_limit };
             match pool.install(|| bench(&loaded, &opts)) {
@@ -229,10 +299,10 @@ fn main() -> ExitCode {
                     println!("wrote {} and {}", opts.out.display(), opts.out.with_extension("svg").display());
                     ExitCode::SUCCESS
                 }
-                Err(e) => {
-                    eprintln!("error: {e}. The CPU backend runs everywhere: --backend cpu");
-                    ExitCode::from(1)
+                Err(e) if e.contains("adapter") => {
+                    fail(exit::BACKEND, format!("{e}. The CPU backend runs everywhere: --backend cpu"))
                 }
+                Err(e) => fail(exit::FAILED, e),
             }
         }
         Command::Study { study: Study::Spacing { case, factors, out, backend, set, force, quiet } } => {
@@ -241,8 +311,13 @@ fn main() -> ExitCode {
                 Err(code) => return code,
             };
             if factors.is_empty() || factors.contains(&0) {
-                eprintln!("error: --factors must be positive integers, e.g. 1,2,4");
-                return ExitCode::from(2);
+                return fail(exit::BAD_INPUT, "--factors must be positive integers, e.g. 1,2,4");
+            }
+            // Input errors (a refined case that is not valid) before anything runs.
+            for &k in &factors {
+                if let Err(e) = sloshsph::study::refine(&loaded.case, k) {
+                    return fail(exit::BAD_INPUT, e);
+                }
             }
             let backend = match backend {
                 Backend::Auto => BackendChoice::Auto { adapter: None },
@@ -257,21 +332,15 @@ fn main() -> ExitCode {
                     println!("wrote {}", p.display());
                     ExitCode::SUCCESS
                 }
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    ExitCode::from(1)
-                }
+                Err(e) => fail(exit::FAILED, e),
             }
         }
-        Command::Report { run_dir } => match sloshsph::report::report(&run_dir) {
+        Command::Report { run_dir } => match report_in(&run_dir) {
             Ok(p) => {
                 println!("wrote {}", p.display());
                 ExitCode::SUCCESS
             }
-            Err(e) => {
-                eprintln!("error: {e}");
-                ExitCode::from(1)
-            }
+            Err((code, e)) => fail(code, e),
         },
         Command::Run {
             case,
@@ -294,17 +363,13 @@ fn main() -> ExitCode {
                 },
                 None => None,
             };
-            let threads = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-            if threads == 0 {
-                eprintln!("error: --threads must be at least 1");
-                return ExitCode::from(2);
-            }
+            let threads = match thread_count(threads) {
+                Ok(t) => t,
+                Err(code) => return code,
+            };
             let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
                 Ok(p) => p,
-                Err(e) => {
-                    eprintln!("error: cannot start {threads} threads: {e}");
-                    return ExitCode::from(1);
-                }
+                Err(e) => return fail(exit::FAILED, format!("cannot start {threads} threads: {e}")),
             };
             let out_dir = match (&resume, &loaded) {
                 (Some(dir), _) => dir.clone(),
@@ -313,11 +378,7 @@ fn main() -> ExitCode {
             };
             let backend = backend.choice(adapter, profile, workgroup);
             let opts = RunOptions { out_dir, force, quiet, threads, backend };
-            // Ctrl-C and SIGTERM ask the run to checkpoint and stop after the current batch.
-            if let Err(e) = ctrlc::set_handler(|| sloshsph::run::STOP.store(true, std::sync::atomic::Ordering::SeqCst))
-            {
-                eprintln!("warning: cannot catch Ctrl-C / SIGTERM ({e}); an interrupted run will not checkpoint");
-            }
+            install_signal_handler();
             let result = pool.install(|| match &loaded {
                 Some(l) => run_case(l, &opts),
                 None => sloshsph::run::resume_run(&opts, &set),
@@ -325,29 +386,18 @@ fn main() -> ExitCode {
             match result {
                 Ok(s) if s.status == "completed" => {
                     if report {
-                        match sloshsph::report::report(&opts.out_dir) {
+                        match report_in(&opts.out_dir) {
                             Ok(p) => eprintln!("report: {}", p.display()),
-                            Err(e) => {
-                                eprintln!("error: the run completed but its report failed: {e}");
-                                return ExitCode::from(1);
+                            Err((code, e)) => {
+                                return fail(code, format!("the run completed but its report failed: {e}"));
                             }
                         }
                     }
                     ExitCode::SUCCESS
                 }
-                Ok(s) if s.status == "interrupted" => ExitCode::from(130),
-                Ok(s) => {
-                    eprintln!("error: {}", s.message.unwrap_or_default());
-                    ExitCode::from(1)
-                }
-                Err(e @ RunError::OutputDir(_)) => {
-                    eprintln!("error: {e}");
-                    ExitCode::from(2)
-                }
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    ExitCode::from(1)
-                }
+                Ok(s) if s.status == "interrupted" => ExitCode::from(exit::INTERRUPTED),
+                Ok(s) => fail(exit::FAILED, s.message.unwrap_or_default()),
+                Err(e) => fail(e.exit_code(), e),
             }
         }
     }

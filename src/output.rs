@@ -4,48 +4,10 @@
 
 use serde::Serialize;
 use std::fs::{self, File};
-use std::io::{self, BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::io::{self, Write};
+use std::path::PathBuf;
 
-/// Files a run writes (and `--force` may replace).
-pub const RUN_FILES: [&str; 5] = ["timeseries.csv", "wall_pressure.csv", "summary.json", "fluid.pvd", "walls.pvd"];
 pub const SNAPSHOT_DIR: &str = "particles";
-
-/// Makes the output directory; refuses one that already holds files unless `force`, in which
-/// case only the files a run writes are removed.
-pub fn prepare_dir(dir: &Path, force: bool) -> Result<(), String> {
-    if dir.exists() {
-        if !dir.is_dir() {
-            return Err(format!("output path {} exists and is not a directory", dir.display()));
-        }
-        let non_empty = fs::read_dir(dir).map_err(|e| format!("cannot read {}: {e}", dir.display()))?.next().is_some();
-        if non_empty && !force {
-            return Err(format!(
-                "output directory {} is not empty: choose another with --out, or pass --force to replace its run files",
-                dir.display()
-            ));
-        }
-        if force {
-            for f in RUN_FILES {
-                let p = dir.join(f);
-                if p.exists() {
-                    fs::remove_file(&p).map_err(|e| format!("cannot remove {}: {e}", p.display()))?;
-                }
-            }
-            let snaps = dir.join(SNAPSHOT_DIR);
-            if snaps.is_dir() {
-                for e in fs::read_dir(&snaps).map_err(|e| format!("cannot read {}: {e}", snaps.display()))? {
-                    let p = e.map_err(|e| e.to_string())?.path();
-                    if p.extension().is_some_and(|x| x == "csv" || x == "vtu") {
-                        fs::remove_file(&p).map_err(|e| format!("cannot remove {}: {e}", p.display()))?;
-                    }
-                }
-            }
-        }
-    }
-    fs::create_dir_all(dir.join(SNAPSHOT_DIR)).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    Ok(())
-}
 
 /// One row of `timeseries.csv`.
 #[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
@@ -80,42 +42,93 @@ pub struct WallPressureRow {
     pub p_housner: f64,
 }
 
-/// A CSV file whose rows are flushed one record batch at a time.
+/// Counts and checksums (FNV-1a) the bytes the file accepted, so that a checkpoint can record
+/// the length and checksum of each CSV without reading it back.
+struct Counted {
+    file: File,
+    len: u64,
+    hash: u64,
+}
+
+impl Write for Counted {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        let n = self.file.write(buf)?;
+        self.hash = crate::checkpoint::fnv1a_continue(self.hash, &buf[..n]);
+        self.len += n as u64;
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.file.flush()
+    }
+}
+
+/// A CSV file whose rows are flushed one record batch at a time. `committed` is the length and
+/// checksum after the last successful flush: every row up to there is whole.
 pub struct CsvOut {
-    w: csv::Writer<BufWriter<File>>,
+    /// None once abandoned after a failed write.
+    w: Option<csv::Writer<Counted>>,
     path: PathBuf,
+    committed: (u64, u64),
 }
 
 impl CsvOut {
     pub fn create(path: PathBuf) -> Result<Self, String> {
-        let f = File::create(&path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
-        Ok(CsvOut { w: csv::Writer::from_writer(BufWriter::new(f)), path })
+        let file = File::create(&path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
+        let h = crate::checkpoint::fnv1a(&[]);
+        let counted = Counted { file, len: 0, hash: h };
+        Ok(CsvOut { w: Some(csv::Writer::from_writer(counted)), path, committed: (0, h) })
     }
 
-    /// Continues a file written up to `len` bytes (a resumed run): later bytes are cut off.
-    pub fn append(path: PathBuf, len: u64) -> Result<Self, String> {
+    /// Continues a file whose first `len` bytes (checksum `hash`, checked by the caller) a
+    /// checkpoint recorded: later bytes are cut off. An empty file gets its header first.
+    pub fn append(path: PathBuf, len: u64, hash: u64) -> Result<Self, String> {
         use std::io::{Seek, SeekFrom};
-        let mut f = fs::OpenOptions::new()
+        let mut file = fs::OpenOptions::new()
             .write(true)
             .open(&path)
             .map_err(|e| format!("cannot open {}: {e}", path.display()))?;
-        f.set_len(len)
-            .and_then(|_| f.seek(SeekFrom::End(0)))
+        file.set_len(len)
+            .and_then(|_| file.seek(SeekFrom::End(0)))
             .map_err(|e| format!("cannot cut {} to {len} bytes: {e}", path.display()))?;
-        Ok(CsvOut { w: csv::WriterBuilder::new().has_headers(false).from_writer(BufWriter::new(f)), path })
+        let counted = Counted { file, len, hash };
+        let w = csv::WriterBuilder::new().has_headers(len == 0).from_writer(counted);
+        Ok(CsvOut { w: Some(w), path, committed: (len, hash) })
     }
 
-    /// Bytes written so far (after a flush).
-    pub fn bytes_written(&self) -> Result<u64, String> {
-        fs::metadata(&self.path).map(|m| m.len()).map_err(|e| format!("cannot stat {}: {e}", self.path.display()))
+    /// Length and checksum of the file after the last successful flush.
+    pub fn committed(&self) -> (u64, u64) {
+        self.committed
+    }
+
+    fn writer(&mut self) -> Result<&mut csv::Writer<Counted>, String> {
+        let path = &self.path;
+        self.w.as_mut().ok_or_else(|| format!("{}: no longer written after a failed write", path.display()))
     }
 
     pub fn row<T: Serialize>(&mut self, r: &T) -> Result<(), String> {
-        self.w.serialize(r).map_err(|e| format!("cannot write {}: {e}", self.path.display()))
+        let path = self.path.display().to_string();
+        self.writer()?.serialize(r).map_err(|e| format!("cannot write {path}: {e}"))
     }
 
     pub fn flush(&mut self) -> Result<(), String> {
-        self.w.flush().map_err(|e| format!("cannot write {}: {e}", self.path.display()))
+        let path = self.path.display().to_string();
+        let w = self.writer()?;
+        w.flush().map_err(|e| format!("cannot write {path}: {e}"))?;
+        let c = w.get_ref();
+        self.committed = (c.len, c.hash);
+        Ok(())
+    }
+
+    /// After a failed write: drops what is buffered and cuts the file back to its last whole
+    /// row (best effort: the disk may refuse this too).
+    pub fn abandon(&mut self) {
+        let Some(w) = self.w.take() else { return };
+        // The writer's last flush may add part of a row; the cut below removes it.
+        drop(w);
+        if let Ok(f) = fs::OpenOptions::new().write(true).open(&self.path) {
+            let _ = f.set_len(self.committed.0);
+        }
     }
 }
 
@@ -131,30 +144,24 @@ pub struct SnapshotParticle {
     pub kind: u32,
 }
 
-/// Writes `particles/NNNNNN.csv` (NNNNNN: the step) through a temporary file and a rename.
-pub fn write_snapshot(dir: &Path, step: u64, particles: &[SnapshotParticle]) -> Result<PathBuf, String> {
-    let path = dir.join(SNAPSHOT_DIR).join(format!("{step:06}.csv"));
-    let tmp = path.with_extension("csv.tmp");
-    let res = (|| -> io::Result<()> {
-        let mut w = BufWriter::new(File::create(&tmp)?);
-        writeln!(w, "id,x,y,vx,vy,rho,p,kind")?;
-        for q in particles {
-            let kind = if q.kind == crate::params::KIND_FLUID { "fluid" } else { "wall" };
-            writeln!(w, "{},{},{},{},{},{},{},{}", q.id, q.x, q.y, q.vx, q.vy, q.rho, q.p, kind)?;
-        }
-        w.flush()?;
-        drop(w);
-        fs::rename(&tmp, &path)
-    })();
-    res.map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-    Ok(path)
+/// The text of `particles/NNNNNN.csv`.
+pub fn snapshot_csv(particles: &[SnapshotParticle]) -> Vec<u8> {
+    use std::fmt::Write as _;
+    let mut w = String::with_capacity(64 * particles.len() + 32);
+    w.push_str("id,x,y,vx,vy,rho,p,kind\n");
+    for q in particles {
+        let kind = if q.kind == crate::params::KIND_FLUID { "fluid" } else { "wall" };
+        let _ = writeln!(w, "{},{},{},{},{},{},{},{}", q.id, q.x, q.y, q.vx, q.vy, q.rho, q.p, kind);
+    }
+    w.into_bytes()
 }
 
-/// Writes `summary.json` through a temporary file and a rename.
-pub fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), String> {
-    let tmp = path.with_extension("json.tmp");
-    let text = serde_json::to_string_pretty(value).map_err(|e| e.to_string())?;
-    fs::write(&tmp, text + "\n")
-        .and_then(|_| fs::rename(&tmp, path))
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))
+/// The name of the snapshot of `step`, relative to the run directory.
+pub fn snapshot_name(step: u64) -> String {
+    format!("{SNAPSHOT_DIR}/{step:06}.csv")
+}
+
+/// `summary.json` (or any JSON value) as text.
+pub fn json_text<T: Serialize>(value: &T) -> Result<Vec<u8>, String> {
+    serde_json::to_string_pretty(value).map(|t| (t + "\n").into_bytes()).map_err(|e| e.to_string())
 }

@@ -3,11 +3,13 @@
 use crate::case::LoadedCase;
 use crate::output::{self, CsvOut, SnapshotParticle, TimeseriesRow, WallPressureRow};
 use crate::probes::{Surface, TimeWindow};
+use crate::run_dir::RunDir;
 use crate::simulation::{BackendChoice, GPU_BATCH, Simulation};
 use crate::theory::Side;
 use serde::Serialize;
 use std::collections::VecDeque;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 pub struct RunOptions {
@@ -40,7 +42,7 @@ pub struct Summary {
     pub profile: Option<Vec<(String, f64)>>,
 }
 
-#[derive(Serialize)]
+#[derive(Serialize, Clone, Copy)]
 pub struct Resolved {
     pub h: f64,
     pub support_radius: f64,
@@ -63,30 +65,69 @@ pub struct Counts {
 
 /// An output step waiting for the later half of its time window.
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
-struct Pending {
-    step: u64,
-    t: f64,
-    a_x: f64,
-    surface: Surface,
-    kinetic_energy: f64,
+#[serde(deny_unknown_fields)]
+pub struct Pending {
+    pub step: u64,
+    pub t: f64,
+    pub a_x: f64,
+    pub surface: Surface,
+    pub kinetic_energy: f64,
 }
 
-/// Why `run_case` stopped without a summary.
+/// The exit codes of `sloshsph` (docs/reliability.md has the table and the tests).
+pub mod exit {
+    /// The run completed (or the command did what it was asked).
+    pub const SUCCESS: u8 = 0;
+    /// The run failed midway (a blow-up, a lost device): outputs and the last good state are kept.
+    pub const FAILED: u8 = 1;
+    /// Bad input: a case, `--set`, an argument, a checkpoint or an output directory was refused
+    /// before anything was written.
+    pub const BAD_INPUT: u8 = 2;
+    /// The backend asked for (`--backend gpu`, `--adapter`) cannot start.
+    pub const BACKEND: u8 = 3;
+    /// An output could not be written (a full disk, no permission).
+    pub const IO: u8 = 4;
+    /// The output directory is in use by another run.
+    pub const BUSY: u8 = 5;
+    /// Interrupted (Ctrl-C, SIGTERM): the checkpoint is written; a second signal exits at once.
+    pub const INTERRUPTED: u8 = 130;
+}
+
+/// Why `run_case` stopped without a summary of a run, each with its exit code.
 #[derive(Debug)]
 pub enum RunError {
-    /// The output directory was refused (non-empty without --force, or not usable): bad input.
-    OutputDir(String),
-    /// Writing an output failed.
-    Io(String),
+    /// Refused before anything was written: the output directory, the checkpoint, `--resume`.
+    BadInput(String),
     /// The chosen backend could not start (no adapter, a missing limit).
     Backend(String),
+    /// Writing an output failed.
+    Io(String),
+    /// Another run holds the output directory's lock.
+    Busy(String),
+}
+
+impl RunError {
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            RunError::BadInput(_) => exit::BAD_INPUT,
+            RunError::Backend(_) => exit::BACKEND,
+            RunError::Io(_) => exit::IO,
+            RunError::Busy(_) => exit::BUSY,
+        }
+    }
 }
 
 impl std::fmt::Display for RunError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            RunError::OutputDir(m) | RunError::Io(m) => f.write_str(m),
-            RunError::Backend(m) => write!(f, "{m}. The CPU backend runs everywhere: --backend cpu"),
+            RunError::BadInput(m) | RunError::Io(m) | RunError::Busy(m) => f.write_str(m),
+            RunError::Backend(m) => {
+                write!(f, "{m}. The CPU backend runs everywhere: --backend cpu")?;
+                if m.contains("adapter") && m.to_lowercase().contains("vulkan") || m.contains("sees no adapter") {
+                    write!(f, "; a software Vulkan adapter (lavapipe) comes with the package mesa-vulkan-drivers")?;
+                }
+                Ok(())
+            }
         }
     }
 }
@@ -97,329 +138,482 @@ impl From<String> for RunError {
     }
 }
 
-/// Set by Ctrl-C / SIGTERM: the run writes a checkpoint after the current batch and stops.
-pub static STOP: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+/// Set by the first Ctrl-C / SIGTERM: the run writes a checkpoint after the current batch and
+/// stops. (A second signal exits at once: `main`.)
+pub static STOP: AtomicBool = AtomicBool::new(false);
 
 /// Runs the case; returns the summary (also written). A run that fails midway (a particle
 /// leaves the domain) returns its summary with status "failed" and keeps all it recorded.
 pub fn run_case(loaded: &LoadedCase, opts: &RunOptions) -> Result<Summary, RunError> {
-    drive(loaded, opts, None)
+    let record_hash = crate::resume::record_hash(&loaded.case).map_err(RunError::BadInput)?;
+    let sim = start_simulation(loaded, opts, None)?;
+    let mut dir = RunDir::create(&opts.out_dir, opts.force)?;
+    let ts = CsvOut::create(dir.claim("timeseries.csv")?)?;
+    let wp = CsvOut::create(dir.claim("wall_pressure.csv")?)?;
+    let history = History {
+        window: TimeWindow::new(loaded.case.output.time_window),
+        pending: VecDeque::new(),
+        vtk_index: Vec::new(),
+    };
+    Run::new(loaded, opts, sim, dir, (ts, wp), history, record_hash).go(0)
 }
 
 /// Continues the run in `opts.out_dir` from its `checkpoint.bin`. Without `overrides` the
 /// resumed run is bit-identical to an uninterrupted one; overrides of `scheme.*` and `time.end`
 /// change the case from there on (e.g. the clamp or more artificial viscosity after a blow-up).
-/// Anything else would change the particles or the meaning of the kept probe history.
+/// Everything is validated (`crate::resume`) before a file is touched.
 pub fn resume_run(opts: &RunOptions, overrides: &[String]) -> Result<Summary, RunError> {
-    let (mut header, state) =
-        crate::checkpoint::read(&opts.out_dir.join(crate::checkpoint::FILE)).map_err(RunError::OutputDir)?;
-    for o in overrides {
-        let key = o.split('=').next().unwrap_or("").trim();
-        if !(key.starts_with("scheme.") || key == "time.end") {
-            return Err(RunError::OutputDir(format!(
-                "--set {o}: on --resume only scheme.* and time.end may change (the particles and the probe history are kept)"
-            )));
-        }
+    let plan = crate::resume::plan(&opts.out_dir, overrides)?;
+    let h = &plan.header;
+    let sim = start_simulation(&plan.loaded, opts, Some((&plan.state, h.step)))?;
+    let mut dir = plan.dir;
+    // From here on files change: the stale summary goes, the CSVs are cut to the checkpoint.
+    let summary = opts.out_dir.join("summary.json");
+    if dir.wrote("summary.json") && summary.exists() {
+        std::fs::remove_file(&summary)
+            .map_err(|e| RunError::Io(format!("cannot remove {}: {e}", summary.display())))?;
     }
-    let mut loaded = LoadedCase {
-        case: header.case.clone(),
-        file: header.case_file.clone(),
-        text: String::new(),
-        overrides: header.overrides.clone(),
+    let ts = CsvOut::append(dir.claim("timeseries.csv")?, h.timeseries_len, h.timeseries_hash)?;
+    let wp = CsvOut::append(dir.claim("wall_pressure.csv")?, h.wall_pressure_len, h.wall_pressure_hash)?;
+    let history = History {
+        window: TimeWindow::from_samples(plan.loaded.case.output.time_window, h.window.clone()),
+        pending: plan.pending.into(),
+        vtk_index: h.vtk_index.clone(),
     };
-    if !overrides.is_empty() {
-        let text = toml::to_string(&header.case).map_err(|e| RunError::OutputDir(format!("checkpoint case: {e}")))?;
-        let name = format!("{} (from the checkpoint)", header.case_file);
-        let changed =
-            crate::case::Case::from_text(&name, &text, overrides).map_err(|e| RunError::OutputDir(e.to_string()))?;
-        loaded.case = changed.case.clone();
-        loaded.overrides.extend(overrides.iter().cloned());
-        header.case = changed.case;
-    }
-    drive(&loaded, opts, Some((header, state)))
+    let (step, record_hash) = (h.step, h.record_hash);
+    Run::new(&plan.loaded, opts, sim, dir, (ts, wp), history, record_hash).go(step)
 }
 
-fn drive(
+/// Sets the case up on its backend: a failure here is the backend's (the case and the
+/// checkpoint were checked before); a case without fluid is refused.
+fn start_simulation(
     loaded: &LoadedCase,
     opts: &RunOptions,
-    resume: Option<(crate::checkpoint::Header, crate::backend::BoundaryState)>,
-) -> Result<Summary, RunError> {
-    let case = &loaded.case;
-    let mut sim =
-        Simulation::start(case, &opts.backend, resume.as_ref().map(|(h, s)| (s, h.step))).map_err(RunError::Backend)?;
-    if resume.is_none() {
-        output::prepare_dir(&opts.out_dir, opts.force).map_err(RunError::OutputDir)?;
+    restore: Option<(&crate::backend::BoundaryState, u64)>,
+) -> Result<Simulation, RunError> {
+    crate::excitation::Forcing::from_case(&loaded.case).map_err(|e| RunError::BadInput(e.to_string()))?;
+    let sim = Simulation::start(&loaded.case, &opts.backend, restore).map_err(RunError::Backend)?;
+    if sim.n_fluid == 0 {
+        return Err(RunError::BadInput(format!(
+            "{}: the case sets up no fluid particle (do the baffles or blocks cover the whole fill?)",
+            loaded.file
+        )));
     }
-    let say = |s: String| {
-        if !opts.quiet {
+    Ok(sim)
+}
+
+/// The probe history a checkpoint keeps: time window, rows waiting for it, the VTK index.
+struct History {
+    window: TimeWindow,
+    pending: VecDeque<Pending>,
+    vtk_index: Vec<(f64, String, String)>,
+}
+
+/// How the step loop ended.
+enum Outcome {
+    Completed,
+    Interrupted,
+    Failed(String),
+}
+
+/// A run in progress: the simulation, its directory and outputs, and the probe history.
+struct Run<'a> {
+    loaded: &'a LoadedCase,
+    opts: &'a RunOptions,
+    sim: Simulation,
+    dir: RunDir,
+    ts: CsvOut,
+    wp: CsvOut,
+    history: History,
+    record_hash: Option<u64>,
+    resolved: Resolved,
+    /// Wall probes: how many on the left and right wall, and their heights.
+    n_left: usize,
+    n_right: usize,
+    wall_y: Vec<f64>,
+    /// The start of the current batch, kept so that a failure can leave it as the checkpoint.
+    last_good: Option<(crate::backend::BoundaryState, crate::checkpoint::Header)>,
+}
+
+impl<'a> Run<'a> {
+    fn new(
+        loaded: &'a LoadedCase,
+        opts: &'a RunOptions,
+        sim: Simulation,
+        dir: RunDir,
+        (ts, wp): (CsvOut, CsvOut),
+        history: History,
+        record_hash: Option<u64>,
+    ) -> Self {
+        let case = &loaded.case;
+        let p = sim.params;
+        let grid = p.grid();
+        let resolved = Resolved {
+            h: case.h(),
+            support_radius: 2.0 * case.h(),
+            dt: case.dt(),
+            acoustic_speed: case.acoustic_speed(),
+            acoustic_cfl: case.acoustic_cfl(),
+            artificial_sound_speed: p.c_pi as f64,
+            particle_mass: p.mass as f64,
+            grid_cells: [grid.nx, grid.ny],
+            grid_cell_size: grid.cell as f64,
+            housner_convective_omega: sim.housner.convective_omega2().sqrt(),
+        };
+        let n_left = sim.wall_probes.left.len();
+        let n_right = sim.wall_probes.right.len();
+        let wall_y = sim
+            .wall_probes
+            .left
+            .iter()
+            .chain(&sim.wall_probes.right)
+            .map(|&i| sim.initial_pos[i as usize][1] as f64)
+            .collect();
+        Run { loaded, opts, sim, dir, ts, wp, history, record_hash, resolved, n_left, n_right, wall_y, last_good: None }
+    }
+
+    fn say(&self, s: String) {
+        if !self.opts.quiet {
             eprintln!("{s}");
         }
-    };
-    let p = sim.params;
-    let grid = p.grid();
-    let resolved = Resolved {
-        h: case.h(),
-        support_radius: 2.0 * case.h(),
-        dt: case.dt(),
-        acoustic_speed: case.acoustic_speed(),
-        acoustic_cfl: case.acoustic_cfl(),
-        artificial_sound_speed: p.c_pi as f64,
-        particle_mass: p.mass as f64,
-        grid_cells: [grid.nx, grid.ny],
-        grid_cell_size: grid.cell as f64,
-        housner_convective_omega: sim.housner.convective_omega2().sqrt(),
-    };
-    let steps = case.steps();
-    say(format!(
-        "case {} ({}): {} fluid + {} wall = {} particles, h = {:.4} m, dt = {:.3e} s, {} steps, acoustic CFL c0·dt/h = {:.3} (c0 = {:.2} m/s), backend {}",
-        case.name,
-        loaded.file,
-        sim.n_fluid,
-        sim.n_wall,
-        sim.n_fluid + sim.n_wall,
-        case.h(),
-        case.dt(),
-        steps,
-        resolved.acoustic_cfl,
-        resolved.acoustic_speed,
-        sim.backend.describe()
-    ));
-    if let Some(note) = &sim.backend_note {
-        say(note.clone());
     }
 
-    let (mut ts, mut wp) = match &resume {
-        None => (
-            CsvOut::create(opts.out_dir.join("timeseries.csv"))?,
-            CsvOut::create(opts.out_dir.join("wall_pressure.csv"))?,
-        ),
-        Some((h, _)) => (
-            CsvOut::append(opts.out_dir.join("timeseries.csv"), h.timeseries_len)?,
-            CsvOut::append(opts.out_dir.join("wall_pressure.csv"), h.wall_pressure_len)?,
-        ),
-    };
-    let every = case.output_every();
-    let snap_every = case.snapshot_every();
-    let ck_every = case.output.checkpoint_every;
-    let (mut window, mut pending, mut vtk_index, mut n) = match resume {
-        None => (TimeWindow::new(case.output.time_window), VecDeque::new(), Vec::new(), 0u64),
-        Some((h, _)) => {
-            let pending: Vec<Pending> =
-                serde_json::from_value(h.pending).map_err(|e| RunError::OutputDir(format!("checkpoint: {e}")))?;
-            (TimeWindow::from_samples(case.output.time_window, h.window), pending.into(), h.vtk_index, h.step)
+    /// Runs from step `n` to the end and writes the summary.
+    fn go(mut self, n: u64) -> Result<Summary, RunError> {
+        let case = &self.loaded.case;
+        self.say(format!(
+            "case {} ({}): {} fluid + {} wall = {} particles, h = {:.4} m, dt = {:.3e} s, {} steps, acoustic CFL c0·dt/h = {:.3} (c0 = {:.2} m/s), backend {}",
+            case.name,
+            self.loaded.file,
+            self.sim.n_fluid,
+            self.sim.n_wall,
+            self.sim.n_fluid + self.sim.n_wall,
+            case.h(),
+            case.dt(),
+            case.steps(),
+            self.resolved.acoustic_cfl,
+            self.resolved.acoustic_speed,
+            self.sim.backend.describe()
+        ));
+        if let Some(note) = self.sim.backend_note.clone() {
+            self.say(note);
         }
-    };
-    let mut interrupted = false;
-    let dx = case.particles.spacing;
-    let n_left = sim.wall_probes.left.len();
-    let n_right = sim.wall_probes.right.len();
-    let wall_y: Vec<f64> = sim
-        .wall_probes
-        .left
-        .iter()
-        .chain(&sim.wall_probes.right)
-        .map(|&i| sim.initial_pos[i as usize][1] as f64)
-        .collect();
-    let mass = sim.fluid_mass();
-    let started = Instant::now();
-    let mut last_report = Instant::now();
-    let progress = Progress::new(opts.quiet, steps, case.time.end);
-    let mut failure: Option<String> = None;
+        let started = Instant::now();
+        let outcome = self.steps(n, &started).and_then(|o| self.finish_rows(o));
+        match outcome {
+            Ok(o) => self.summary(o, &started),
+            Err(e) => Err(self.abandon(e, &started)),
+        }
+    }
 
-    let emit =
-        |pd: &Pending, window: &TimeWindow, ts: &mut CsvOut, wp: &mut CsvOut, sim: &Simulation| -> Result<(), String> {
-            let pw = window.mean(pd.step);
-            let load = |r: std::ops::Range<usize>| pw[r].iter().sum::<f64>() * dx;
-            let hs = &sim.housner;
-            let slope = pd.surface.slope;
-            ts.row(&TimeseriesRow {
-                step: pd.step,
-                t: pd.t,
-                a_x: pd.a_x,
-                eta_left: pd.surface.eta_left,
-                eta_right: pd.surface.eta_right,
-                theta: slope,
-                front: pd.surface.front,
-                force_left: load(0..n_left),
-                force_right: load(n_left..n_left + n_right),
-                force_roof: load(n_left + n_right..pw.len()),
-                housner_force_left: hs.wall_force(pd.a_x, slope, Side::Left),
-                housner_force_right: hs.wall_force(pd.a_x, slope, Side::Right),
-                kinetic_energy: pd.kinetic_energy,
-                mass,
-            })?;
-            for (k, &y) in wall_y.iter().enumerate() {
-                let side = if k < n_left { Side::Left } else { Side::Right };
-                let xc = side.sign() * hs.half_width;
-                wp.row(&WallPressureRow {
-                    step: pd.step,
-                    t: pd.t,
-                    wall: if k < n_left { "left" } else { "right" },
-                    y,
-                    p: pw[k],
-                    p_housner: hs.total(pd.a_x, slope, xc, y),
-                })?;
+    /// The last output steps get the part of their window that exists (not when interrupted:
+    /// the resumed run emits them with their full windows); a completed run's checkpoint goes.
+    fn finish_rows(&mut self, o: Outcome) -> Result<Outcome, RunError> {
+        if !matches!(o, Outcome::Interrupted) {
+            while let Some(pd) = self.history.pending.pop_front() {
+                self.emit(&pd)?;
             }
-            ts.flush()?;
-            wp.flush()
-        };
+        }
+        if matches!(o, Outcome::Completed) {
+            self.dir.remove(crate::checkpoint::FILE)?;
+        }
+        Ok(o)
+    }
 
-    let mut batch = Vec::with_capacity(GPU_BATCH);
-    while n < steps {
-        // A batch ends at the next snapshot step, so that its state can be read.
-        let mut end = steps.min(n + GPU_BATCH as u64);
-        if let Some(k) = snap_every {
+    /// After a write failed: the CSVs are cut back to their last whole row, the state at the
+    /// start of the batch is left as the checkpoint and the summary says why (each best effort:
+    /// the disk may still be full).
+    fn abandon(mut self, e: RunError, started: &Instant) -> RunError {
+        self.ts.abandon();
+        self.wp.abandon();
+        if let Some((state, header)) = self.last_good.take()
+            && let Ok(path) = self.dir.claim(crate::checkpoint::FILE)
+        {
+            let _ = crate::checkpoint::write(&path, &header, &state);
+        }
+        let summary = self.make_summary(Outcome::Failed(e.to_string()), started);
+        if let Ok(path) = self.dir.claim("summary.json") {
+            let _ = output::json_text(&summary).and_then(|t| crate::run_dir::write_atomic(&path, &t));
+        }
+        e
+    }
+
+    /// Steps per batch: GPU_BATCH on the GPU (one submission each); on the CPU at most about
+    /// 2¹⁹ particle-steps, so that a batch of a large case stays short and Ctrl-C acts soon
+    /// (the stop flag is read between batches). Depends on the case only, never on timing.
+    fn batch_len(&self) -> u64 {
+        let n = (self.sim.n_fluid + self.sim.n_wall).max(1) as u64;
+        // CpuBackend::describe starts with "cpu".
+        if self.sim.backend.describe().starts_with("cpu") {
+            ((1u64 << 19) / n).clamp(1, GPU_BATCH as u64)
+        } else {
+            GPU_BATCH as u64
+        }
+    }
+
+    /// The step loop from step `n`.
+    fn steps(&mut self, mut n: u64, started: &Instant) -> Result<Outcome, RunError> {
+        let case = &self.loaded.case;
+        let steps = case.steps();
+        let progress = Progress::new(self.opts.quiet, steps, case.time.end);
+        let mut last_report = Instant::now();
+        let mut batch = Vec::with_capacity(GPU_BATCH);
+        let outcome = loop {
+            if n >= steps {
+                break Outcome::Completed;
+            }
+            let end = self.batch_end(n);
+            // The state at the start of each batch is kept (on the host), so that a failure
+            // inside the batch can leave the last good state behind as the checkpoint.
+            let state = match boundary_state(&mut self.sim, n) {
+                Ok(s) => s,
+                Err(m) => break Outcome::Failed(m),
+            };
+            let header = self.header(n)?;
+            self.last_good = Some((state, header));
+            batch.clear();
+            let res = self.sim.compute_batch((end - n) as usize, &mut batch);
+            self.record(n, &batch)?;
+            if let Err(e) = res {
+                break self.fail_from_last_good(e)?;
+            }
+            let last = end - 1;
+            if self.loaded.case.snapshot_every().is_some_and(|k| last.is_multiple_of(k)) {
+                self.write_snapshot(last)?;
+            }
+            n = end;
+            progress.update(n, self.sim.time_of(n), started, &mut last_report);
+            if let Some(o) = self.checkpoint_if_due(n, steps)? {
+                break o;
+            }
+        };
+        progress.finish();
+        Ok(outcome)
+    }
+
+    /// The end of the batch from step `n`: at most `batch_len` steps, ending at the next
+    /// snapshot step (so that its state can be read) and at the next checkpoint step.
+    fn batch_end(&self, n: u64) -> u64 {
+        let case = &self.loaded.case;
+        let mut end = case.steps().min(n + self.batch_len());
+        if let Some(k) = case.snapshot_every() {
             let next = n.div_ceil(k) * k;
             if next < end {
                 end = next + 1;
             }
         }
-        // … and at the next checkpoint step.
-        if let Some(k) = n.checked_div(ck_every) {
-            end = end.min((k + 1) * ck_every);
+        if let Some(k) = n.checked_div(case.output.checkpoint_every) {
+            end = end.min((k + 1) * case.output.checkpoint_every);
         }
-        // The state at the start of each batch is kept (on the host), so that a blow-up inside
-        // the batch can leave the last good state behind as the checkpoint.
-        let state = match boundary_state(&mut sim, n) {
-            Ok(s) => s,
-            Err(m) => {
-                failure = Some(m);
-                break;
-            }
-        };
-        let last_good = (state, checkpoint_header(loaded, n, &window, &pending, &vtk_index, &mut ts, &mut wp)?);
-        batch.clear();
-        let res = sim.compute_batch((end - n) as usize, &mut batch);
+        end
+    }
+
+    /// Feeds the probes of the batch from step `n` to the time window and writes the output
+    /// rows whose window is complete.
+    fn record(&mut self, n: u64, batch: &[crate::cpu::StepProbes]) -> Result<(), String> {
+        let every = self.loaded.case.output_every();
         for (i, probes) in batch.iter().enumerate() {
             let step = n + i as u64;
-            window.push(step, probes);
+            self.history.window.push(step, probes);
             if step.is_multiple_of(every) {
-                pending.push_back(Pending {
+                self.history.pending.push_back(Pending {
                     step,
-                    t: sim.time_of(step),
-                    a_x: sim.body_x(step),
-                    surface: sim.columns.surface(&probes.column_top),
+                    t: self.sim.time_of(step),
+                    a_x: self.sim.body_x(step),
+                    surface: self.sim.columns.surface(&probes.column_top),
                     kinetic_energy: probes.kinetic_energy,
                 });
             }
-            while pending.front().is_some_and(|pd| window.ready(pd.step, step)) {
-                let pd = pending.pop_front().expect("just checked");
-                emit(&pd, &window, &mut ts, &mut wp, &sim)?;
+            while self.history.pending.front().is_some_and(|pd| self.history.window.ready(pd.step, step)) {
+                let pd = self.history.pending.pop_front().expect("just checked");
+                self.emit(&pd)?;
             }
         }
-        if let Err(e) = res {
-            let (state, header) = last_good;
-            crate::checkpoint::write(&opts.out_dir.join(crate::checkpoint::FILE), &header, &state)?;
-            failure = Some(format!(
-                "{e}. The last good state (step {}, t = {:.4} s) is in {}: `sloshsph run --resume {} --set KEY=VALUE` continues from it with a changed case",
-                header.step,
-                sim.time_of(header.step),
-                opts.out_dir.join(crate::checkpoint::FILE).display(),
-                opts.out_dir.display()
-            ));
-            break;
-        }
-        let last = end - 1;
-        if snap_every.is_some_and(|k| last.is_multiple_of(k)) {
-            write_snapshot(&mut sim, &opts.out_dir, last, &mut vtk_index)?;
-        }
-        n = end;
-        progress.update(n, sim.time_of(n), &started, &mut last_report);
-        let stop = STOP.load(std::sync::atomic::Ordering::SeqCst);
-        if (ck_every > 0 && n.is_multiple_of(ck_every) && n < steps) || (stop && n < steps) {
-            let state = match boundary_state(&mut sim, n) {
-                Ok(s) => s,
-                Err(m) => {
-                    failure = Some(m);
-                    break;
-                }
-            };
-            let header = checkpoint_header(loaded, n, &window, &pending, &vtk_index, &mut ts, &mut wp)?;
-            crate::checkpoint::write(&opts.out_dir.join(crate::checkpoint::FILE), &header, &state)?;
-            if stop {
-                interrupted = true;
-                say(format!(
-                    "interrupted at step {n} (t = {:.4} s): checkpoint written; continue with --resume {}",
-                    sim.time_of(n),
-                    opts.out_dir.display()
-                ));
-                break;
-            }
-        }
+        Ok(())
     }
-    progress.finish();
-    // The last output steps get the part of their window that exists (not when interrupted:
-    // the resumed run emits them with their full windows).
-    while !interrupted && let Some(pd) = pending.pop_front() {
-        emit(&pd, &window, &mut ts, &mut wp, &sim)?;
-    }
-    let wall = started.elapsed().as_secs_f64();
-    let summary = Summary {
-        case_file: loaded.file.clone(),
-        overrides: loaded.overrides.clone(),
-        case: case.clone(),
-        backend: sim.backend.describe(),
-        backend_note: sim.backend_note.clone(),
-        threads: opts.threads,
-        resolved,
-        counts: Counts { fluid: sim.n_fluid, wall: sim.n_wall, total: sim.n_fluid + sim.n_wall },
-        steps_planned: steps,
-        steps_done: sim.step,
-        t_end: sim.time_of(sim.step),
-        wall_seconds: wall,
-        particle_steps_per_second: (sim.step as f64 * (sim.n_fluid + sim.n_wall) as f64) / wall.max(1e-9),
-        status: if failure.is_some() {
-            "failed".into()
-        } else if interrupted {
-            "interrupted".into()
-        } else {
-            "completed".into()
-        },
-        message: failure,
-        profile: sim.backend.profile(),
-    };
-    output::write_json(&opts.out_dir.join("summary.json"), &summary)?;
-    if let Some(prof) = &summary.profile {
-        let total: f64 = prof.iter().map(|(_, t)| t).sum();
-        say("GPU time per step by pass (timestamp queries, last step of each batch):".into());
-        for (name, t) in prof {
-            say(format!("  {name:<20} {:9.1} µs  {:5.1} %", t * 1e6, 100.0 * t / total.max(1e-30)));
-        }
-        say(format!("  {:<20} {:9.1} µs", "total", total * 1e6));
-    }
-    say(format!(
-        "{} {} steps in {:.1} s ({:.2e} particle-steps/s); outputs in {}",
-        summary.status,
-        summary.steps_done,
-        wall,
-        summary.particle_steps_per_second,
-        opts.out_dir.display()
-    ));
-    Ok(summary)
-}
 
-fn write_snapshot(
-    sim: &mut Simulation,
-    dir: &Path,
-    step: u64,
-    vtk_index: &mut Vec<(f64, String, String)>,
-) -> Result<(), String> {
-    let s = sim.snapshot()?;
-    let parts: Vec<SnapshotParticle> = (0..s.pos.len())
-        .map(|i| SnapshotParticle {
-            id: i as u32,
-            x: s.pos[i][0],
-            y: s.pos[i][1],
-            vx: s.vel[i][0],
-            vy: s.vel[i][1],
-            rho: s.rho[i],
-            p: s.p[i],
-            kind: s.kind[i],
+    /// A step failed: the state at the start of its batch becomes the checkpoint.
+    fn fail_from_last_good(&mut self, e: crate::simulation::StepError) -> Result<Outcome, RunError> {
+        let (state, header) = self.last_good.take().expect("set before the batch");
+        let path = self.dir.claim(crate::checkpoint::FILE)?;
+        crate::checkpoint::write(&path, &header, &state)?;
+        Ok(Outcome::Failed(format!(
+            "{e}. The last good state (step {}, t = {:.4} s) is in {}: `sloshsph run --resume {} --set KEY=VALUE` continues from it with a changed case",
+            header.step,
+            self.sim.time_of(header.step),
+            path.display(),
+            self.opts.out_dir.display()
+        )))
+    }
+
+    /// At step boundary `n`: writes the periodic checkpoint, or on Ctrl-C / SIGTERM the
+    /// checkpoint and stops (Some: the loop ends).
+    fn checkpoint_if_due(&mut self, n: u64, steps: u64) -> Result<Option<Outcome>, RunError> {
+        let ck_every = self.loaded.case.output.checkpoint_every;
+        let stop = STOP.load(Ordering::SeqCst);
+        if n >= steps || !(stop || (ck_every > 0 && n.is_multiple_of(ck_every))) {
+            return Ok(None);
+        }
+        let state = match boundary_state(&mut self.sim, n) {
+            Ok(s) => s,
+            Err(m) => return Ok(Some(Outcome::Failed(m))),
+        };
+        let header = self.header(n)?;
+        let path = self.dir.claim(crate::checkpoint::FILE)?;
+        crate::checkpoint::write(&path, &header, &state)?;
+        if !stop {
+            return Ok(None);
+        }
+        self.say(format!(
+            "interrupted at step {n} (t = {:.4} s): checkpoint written; continue with --resume {}",
+            self.sim.time_of(n),
+            self.opts.out_dir.display()
+        ));
+        Ok(Some(Outcome::Interrupted))
+    }
+
+    /// Writes the rows of output step `pd` to both CSV files and flushes them.
+    fn emit(&mut self, pd: &Pending) -> Result<(), String> {
+        let pw = self.history.window.mean(pd.step);
+        let dx = self.loaded.case.particles.spacing;
+        let (nl, nr) = (self.n_left, self.n_right);
+        let load = |r: std::ops::Range<usize>| pw[r].iter().sum::<f64>() * dx;
+        let hs = &self.sim.housner;
+        let slope = pd.surface.slope;
+        self.ts.row(&TimeseriesRow {
+            step: pd.step,
+            t: pd.t,
+            a_x: pd.a_x,
+            eta_left: pd.surface.eta_left,
+            eta_right: pd.surface.eta_right,
+            theta: slope,
+            front: pd.surface.front,
+            force_left: load(0..nl),
+            force_right: load(nl..nl + nr),
+            force_roof: load(nl + nr..pw.len()),
+            housner_force_left: hs.wall_force(pd.a_x, slope, Side::Left),
+            housner_force_right: hs.wall_force(pd.a_x, slope, Side::Right),
+            kinetic_energy: pd.kinetic_energy,
+            mass: self.sim.fluid_mass(),
+        })?;
+        for (k, &y) in self.wall_y.iter().enumerate() {
+            let side = if k < nl { Side::Left } else { Side::Right };
+            let xc = side.sign() * hs.half_width;
+            self.wp.row(&WallPressureRow {
+                step: pd.step,
+                t: pd.t,
+                wall: if k < nl { "left" } else { "right" },
+                y,
+                p: pw[k],
+                p_housner: hs.total(pd.a_x, slope, xc, y),
+            })?;
+        }
+        self.ts.flush()?;
+        self.wp.flush()
+    }
+
+    /// The checkpoint header of the run at step boundary `step`; flushes the CSV files so that
+    /// their recorded lengths and checksums hold every row written so far.
+    fn header(&mut self, step: u64) -> Result<crate::checkpoint::Header, String> {
+        self.ts.flush()?;
+        self.wp.flush()?;
+        let h = &self.history;
+        let ((tl, th), (wl, wh)) = (self.ts.committed(), self.wp.committed());
+        Ok(crate::checkpoint::Header {
+            version: crate::checkpoint::VERSION,
+            run_id: self.dir.run_id(),
+            case_file: self.loaded.file.clone(),
+            overrides: self.loaded.overrides.clone(),
+            case: self.loaded.case.clone(),
+            dt: self.loaded.case.dt(),
+            step,
+            n_particles: (self.sim.n_fluid + self.sim.n_wall) as u64,
+            window: h.window.samples(),
+            pending: serde_json::to_value(h.pending.iter().collect::<Vec<_>>()).map_err(|e| e.to_string())?,
+            vtk_index: h.vtk_index.clone(),
+            timeseries_len: tl,
+            timeseries_hash: th,
+            wall_pressure_len: wl,
+            wall_pressure_hash: wh,
+            record_hash: self.record_hash,
         })
-        .collect();
-    output::write_snapshot(dir, step, &parts)?;
-    if sim.case.output.vtk {
-        for (kind, name) in [(crate::params::KIND_FLUID, "fluid"), (crate::params::KIND_WALL, "walls")] {
+    }
+
+    fn make_summary(&self, o: Outcome, started: &Instant) -> Summary {
+        let wall = started.elapsed().as_secs_f64();
+        let (sim, case) = (&self.sim, &self.loaded.case);
+        let (status, message) = match o {
+            Outcome::Completed => ("completed", None),
+            Outcome::Interrupted => ("interrupted", None),
+            Outcome::Failed(m) => ("failed", Some(m)),
+        };
+        let r = &self.resolved;
+        Summary {
+            case_file: self.loaded.file.clone(),
+            overrides: self.loaded.overrides.clone(),
+            case: case.clone(),
+            backend: sim.backend.describe(),
+            backend_note: sim.backend_note.clone(),
+            threads: self.opts.threads,
+            resolved: *r,
+            counts: Counts { fluid: sim.n_fluid, wall: sim.n_wall, total: sim.n_fluid + sim.n_wall },
+            steps_planned: case.steps(),
+            steps_done: sim.step,
+            t_end: sim.time_of(sim.step),
+            wall_seconds: wall,
+            particle_steps_per_second: (sim.step as f64 * (sim.n_fluid + sim.n_wall) as f64) / wall.max(1e-9),
+            status: status.into(),
+            message,
+            profile: sim.backend.profile(),
+        }
+    }
+
+    /// Writes `summary.json` and says how the run ended.
+    fn summary(mut self, o: Outcome, started: &Instant) -> Result<Summary, RunError> {
+        let summary = self.make_summary(o, started);
+        let path = self.dir.claim("summary.json")?;
+        crate::run_dir::write_atomic(&path, &output::json_text(&summary)?)?;
+        if let Some(prof) = &summary.profile {
+            let total: f64 = prof.iter().map(|(_, t)| t).sum();
+            self.say("GPU time per step by pass (timestamp queries, last step of each batch):".into());
+            for (name, t) in prof {
+                self.say(format!("  {name:<20} {:9.1} µs  {:5.1} %", t * 1e6, 100.0 * t / total.max(1e-30)));
+            }
+            self.say(format!("  {:<20} {:9.1} µs", "total", total * 1e6));
+        }
+        self.say(format!(
+            "{} {} steps in {:.1} s ({:.2e} particle-steps/s); outputs in {}",
+            summary.status,
+            summary.steps_done,
+            summary.wall_seconds,
+            summary.particle_steps_per_second,
+            self.opts.out_dir.display()
+        ));
+        Ok(summary)
+    }
+
+    /// Writes the snapshot of `step` (CSV, and VTK with its collections).
+    fn write_snapshot(&mut self, step: u64) -> Result<(), RunError> {
+        let s = self.sim.snapshot()?;
+        let parts: Vec<SnapshotParticle> = (0..s.pos.len())
+            .map(|i| SnapshotParticle {
+                id: i as u32,
+                x: s.pos[i][0],
+                y: s.pos[i][1],
+                vx: s.vel[i][0],
+                vy: s.vel[i][1],
+                rho: s.rho[i],
+                p: s.p[i],
+                kind: s.kind[i],
+            })
+            .collect();
+        let path = self.dir.claim(&output::snapshot_name(step))?;
+        crate::run_dir::write_atomic(&path, &output::snapshot_csv(&parts))?;
+        if !self.loaded.case.output.vtk {
+            return Ok(());
+        }
+        let (fluid_name, walls_name) = crate::vtk::snapshot_names(step);
+        for (kind, name) in [(crate::params::KIND_FLUID, &fluid_name), (crate::params::KIND_WALL, &walls_name)] {
             let idx: Vec<usize> = (0..s.pos.len()).filter(|&i| s.kind[i] == kind).collect();
             let pos: Vec<[f32; 2]> = idx.iter().map(|&i| s.pos[i]).collect();
             let vel: Vec<[f32; 2]> = idx.iter().map(|&i| s.vel[i]).collect();
@@ -427,20 +621,20 @@ fn write_snapshot(
             let p: Vec<f32> = idx.iter().map(|&i| s.p[i]).collect();
             let id: Vec<u32> = idx.iter().map(|&i| i as u32).collect();
             let text = crate::vtk::vtu(&crate::vtk::VtuPoints { pos: &pos, vel: &vel, rho: &rho, p: &p, id: &id });
-            crate::vtk::write_atomic(&dir.join(output::SNAPSHOT_DIR).join(format!("{name}_{step:06}.vtu")), &text)?;
+            let path = self.dir.claim(name)?;
+            crate::run_dir::write_atomic(&path, text.as_bytes())?;
         }
-        let t = sim.time_of(step);
-        vtk_index.push((
-            t,
-            format!("{}/fluid_{step:06}.vtu", output::SNAPSHOT_DIR),
-            format!("{}/walls_{step:06}.vtu", output::SNAPSHOT_DIR),
-        ));
-        let fluid: Vec<(f64, String)> = vtk_index.iter().map(|(t, f, _)| (*t, f.clone())).collect();
-        let walls: Vec<(f64, String)> = vtk_index.iter().map(|(t, _, w)| (*t, w.clone())).collect();
-        crate::vtk::write_atomic(&dir.join("fluid.pvd"), &crate::vtk::pvd(&fluid))?;
-        crate::vtk::write_atomic(&dir.join("walls.pvd"), &crate::vtk::pvd(&walls))?;
+        let t = self.sim.time_of(step);
+        let index = &mut self.history.vtk_index;
+        index.push((t, fluid_name, walls_name));
+        let fluid: Vec<(f64, String)> = index.iter().map(|(t, f, _)| (*t, f.clone())).collect();
+        let walls: Vec<(f64, String)> = index.iter().map(|(t, _, w)| (*t, w.clone())).collect();
+        for (name, entries) in [("fluid.pvd", fluid), ("walls.pvd", walls)] {
+            let path = self.dir.claim(name)?;
+            crate::run_dir::write_atomic(&path, crate::vtk::pvd(&entries).as_bytes())?;
+        }
+        Ok(())
     }
-    Ok(())
 }
 
 /// Progress: a bar with simulated time, steps per second and ETA on a terminal; a plain line
@@ -495,33 +689,6 @@ impl Progress {
             bar.finish_and_clear();
         }
     }
-}
-
-/// The checkpoint header of the run at step boundary `step`; flushes the CSV files so that their
-/// recorded lengths hold every row written so far.
-fn checkpoint_header(
-    loaded: &LoadedCase,
-    step: u64,
-    window: &TimeWindow,
-    pending: &VecDeque<Pending>,
-    vtk_index: &[(f64, String, String)],
-    ts: &mut CsvOut,
-    wp: &mut CsvOut,
-) -> Result<crate::checkpoint::Header, String> {
-    ts.flush()?;
-    wp.flush()?;
-    Ok(crate::checkpoint::Header {
-        version: crate::checkpoint::VERSION,
-        case_file: loaded.file.clone(),
-        overrides: loaded.overrides.clone(),
-        case: loaded.case.clone(),
-        step,
-        window: window.samples(),
-        pending: serde_json::to_value(pending.iter().collect::<Vec<_>>()).map_err(|e| e.to_string())?,
-        vtk_index: vtk_index.to_vec(),
-        timeseries_len: ts.bytes_written()?,
-        wall_pressure_len: wp.bytes_written()?,
-    })
 }
 
 /// Advances the pending step and reads the state at that boundary; a device failure comes back

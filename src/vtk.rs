@@ -4,7 +4,6 @@
 
 use base64::Engine as _;
 use std::fmt::Write as _;
-use std::path::Path;
 
 /// Particles of one snapshot file.
 pub struct VtuPoints<'a> {
@@ -85,10 +84,8 @@ pub fn pvd(entries: &[(f64, String)]) -> String {
     s
 }
 
-/// Writes a file through a temporary file and a rename.
-pub fn write_atomic(path: &Path, text: &str) -> Result<(), String> {
-    let tmp = path.with_extension("tmp");
-    std::fs::write(&tmp, text)
-        .and_then(|_| std::fs::rename(&tmp, path))
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))
+/// The `.vtu` files of the snapshot of `step`, relative to the run directory (fluid, walls).
+pub fn snapshot_names(step: u64) -> (String, String) {
+    let dir = crate::output::SNAPSHOT_DIR;
+    (format!("{dir}/fluid_{step:06}.vtu"), format!("{dir}/walls_{step:06}.vtu"))
 }

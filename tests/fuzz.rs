@@ -1,11 +1,17 @@
-//! A bounded fuzz pass over the case parser and the record readers: random and mutated inputs
-//! must give Ok or a clear error, never a panic, a hang or a huge allocation. The hand-picked
-//! inputs in tests/fuzz_corpus run first. `PROPTEST_CASES` sets the number of random cases
-//! (default 5000 per property here).
+//! A bounded fuzz pass over the case parser, the record readers and the checkpoint: random and
+//! mutated inputs must give Ok or a clear error, never a panic, a hang or a huge allocation. The
+//! hand-picked inputs in tests/fuzz_corpus run first. `PROPTEST_CASES` sets the number of random
+//! cases (default 5000 per property here, 1000 for the checkpoint, whose cases copy a run).
+//! Checkpoint mutations are structure-aware: a field of the header JSON replaced, a byte of the
+//! particle state changed, the header length changed — each re-encoded with a valid checksum, so
+//! that the checks behind the checksum are what is exercised — and raw truncations and flips.
 
 use proptest::prelude::*;
 use sloshsph::case::Case;
 use sloshsph::records::{Units, parse_at2, parse_csv, parse_knet};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::LazyLock;
 
 const PAPER: &str = include_str!("../cases/ono2007-sloshing.toml");
 const AT2: &str = include_str!("data/small.AT2");
@@ -95,5 +101,153 @@ proptest! {
     #[test]
     fn overrides_never_panic(key in "[a-z_.]{0,20}", value in "[ -~]{0,20}") {
         let _ = Case::from_text("fuzz.toml", PAPER, &[format!("{key}={value}"), key.clone()]);
+    }
+}
+
+/// A real interrupted run: the paper case stopped (as by Ctrl-C) after its first batch, with
+/// its checkpoint. Made once; each fuzz case works on a copy.
+static RUN: LazyLock<(tempfile::TempDir, Vec<u8>)> = LazyLock::new(|| {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let overrides =
+        ["time.end=0.5".to_string(), "time.settling=0.1".to_string(), "output.snapshot_interval=0.05".to_string()];
+    let loaded = Case::from_text("cases/ono2007-sloshing.toml", PAPER, &overrides).unwrap();
+    let opts = sloshsph::run::RunOptions {
+        out_dir: out.clone(),
+        force: false,
+        quiet: true,
+        threads: 1,
+        backend: sloshsph::simulation::BackendChoice::Cpu,
+    };
+    // Nothing else in this test binary runs a simulation, so the global stop flag is ours.
+    sloshsph::run::STOP.store(true, std::sync::atomic::Ordering::SeqCst);
+    let s = sloshsph::run::run_case(&loaded, &opts).unwrap();
+    sloshsph::run::STOP.store(false, std::sync::atomic::Ordering::SeqCst);
+    assert_eq!(s.status, "interrupted");
+    let ck = std::fs::read(out.join("checkpoint.bin")).unwrap();
+    (dir, ck)
+});
+
+fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
+    let mut out = BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                out.insert(p.clone(), std::fs::read(&p).unwrap());
+            }
+        }
+    }
+    out
+}
+
+/// The checkpoint's parts: header JSON and particle state.
+fn split(ck: &[u8]) -> (serde_json::Value, Vec<u8>) {
+    let hl = u64::from_le_bytes(ck[8..16].try_into().unwrap()) as usize;
+    let header = serde_json::from_slice(&ck[16..16 + hl]).unwrap();
+    (header, ck[16 + hl..ck.len() - 8].to_vec())
+}
+
+/// Checkpoint bytes with a valid checksum (and header length `hl`, normally the JSON's).
+fn assemble(json: &[u8], hl: u64, payload: &[u8]) -> Vec<u8> {
+    let mut b = b"SLOSHCK2".to_vec();
+    b.extend_from_slice(&hl.to_le_bytes());
+    b.extend_from_slice(json);
+    b.extend_from_slice(payload);
+    let sum = sloshsph::checkpoint::fnv1a(&b);
+    b.extend_from_slice(&sum.to_le_bytes());
+    b
+}
+
+/// Every leaf of a JSON value, as a JSON pointer.
+fn leaves(v: &serde_json::Value, at: String, out: &mut Vec<String>) {
+    match v {
+        serde_json::Value::Object(m) => m.iter().for_each(|(k, x)| leaves(x, format!("{at}/{k}"), out)),
+        // Long arrays (the time window) contribute their first and last elements.
+        serde_json::Value::Array(a) if !a.is_empty() => {
+            for i in [0, a.len() / 2, a.len() - 1] {
+                leaves(&a[i], format!("{at}/{i}"), out);
+            }
+        }
+        _ => out.push(at),
+    }
+}
+
+fn replacement(k: u8) -> serde_json::Value {
+    use serde_json::json;
+    match k % 12 {
+        0 => json!(-1),
+        1 => json!(0),
+        2 => json!(u64::MAX),
+        3 => json!(1u64 << 40),
+        4 => json!(-1e300),
+        5 => json!(1e300),
+        6 => json!("../../etc/passwd"),
+        7 => json!(null),
+        8 => json!([]),
+        9 => json!({}),
+        10 => json!(true),
+        _ => json!(0.5),
+    }
+}
+
+/// The mutated checkpoint: op 0 a header field, 1 a payload byte, 2 the header length, 3 a raw
+/// truncation, 4 a raw byte flip.
+fn mutate(ck: &[u8], op: u8, pick: usize, k: u8, byte: u8) -> Vec<u8> {
+    let (mut header, mut payload) = split(ck);
+    let json = |h: &serde_json::Value| serde_json::to_vec(h).unwrap();
+    match op {
+        0 => {
+            let mut paths = Vec::new();
+            leaves(&header, String::new(), &mut paths);
+            if let Some(slot) = header.pointer_mut(&paths[pick % paths.len()]) {
+                *slot = replacement(k);
+            }
+            let j = json(&header);
+            assemble(&j, j.len() as u64, &payload)
+        }
+        1 => {
+            let i = pick % payload.len();
+            payload[i] ^= byte | 1;
+            let j = json(&header);
+            assemble(&j, j.len() as u64, &payload)
+        }
+        2 => {
+            let j = json(&header);
+            let hl = [0, 1, j.len() as u64 - 1, j.len() as u64 + 1, u64::MAX, 1 << 40][k as usize % 6];
+            assemble(&j, hl, &payload)
+        }
+        3 => ck[..pick % ck.len()].to_vec(),
+        _ => {
+            let mut c = ck.to_vec();
+            let i = pick % c.len();
+            c[i] ^= byte | 1;
+            c
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases().min(1000), failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// A mutated checkpoint is refused or accepted by the resume checks, never a panic, and the
+    /// checks change no file of the run.
+    #[test]
+    fn mutated_checkpoints_never_panic_nor_touch_files(op in 0..5u8, pick in 0..1_000_000usize, k in 0..255u8, byte in 0..255u8) {
+        let (template, ck) = &*RUN;
+        let dir = tempfile::tempdir().unwrap();
+        let run = dir.path().join("run");
+        for (p, bytes) in snapshot(&template.path().join("run")) {
+            let rel = p.strip_prefix(template.path().join("run")).unwrap();
+            std::fs::create_dir_all(run.join(rel).parent().unwrap()).unwrap();
+            std::fs::write(run.join(rel), bytes).unwrap();
+        }
+        std::fs::write(run.join("checkpoint.bin"), mutate(ck, op, pick, k, byte)).unwrap();
+        let before = snapshot(&run);
+        let _ = sloshsph::resume::plan(&run, &[]);
+        prop_assert!(snapshot(&run) == before, "the resume checks changed a file");
     }
 }

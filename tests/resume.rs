@@ -1,5 +1,6 @@
-//! Checkpoints and resume: a run interrupted by SIGTERM and resumed, and a run resumed from a
-//! periodic checkpoint, write byte-identical outputs to an uninterrupted run (same backend).
+//! Checkpoints and resume: a run interrupted by SIGTERM or SIGINT, killed after a periodic
+//! checkpoint (CPU and GPU), or interrupted twice in a chain, then resumed, writes byte-identical
+//! outputs to an uninterrupted run (same backend).
 
 use std::path::Path;
 use std::process::Command;
@@ -79,11 +80,90 @@ fn sigterm_then_resume_is_bit_identical_to_an_uninterrupted_run() {
     same_outputs(&a, &b, &OUTPUTS);
 }
 
+/// Starts a run into `out`, waits until `ready(out)` and sends `sig`; returns the exit code.
+fn interrupt(
+    out: &Path,
+    backend: &str,
+    end: &str,
+    extra: &[&str],
+    ready: impl Fn(&Path) -> bool,
+    sig: &str,
+) -> Option<i32> {
+    let mut child = sloshsph()
+        .args(["run", "cases/ono2007-sloshing.toml", "--out"])
+        .arg(out)
+        .args(args(backend, end, extra))
+        .spawn()
+        .unwrap();
+    let t0 = Instant::now();
+    while !ready(out) && t0.elapsed() < Duration::from_secs(120) {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    assert!(Command::new("kill").args([sig, &child.id().to_string()]).status().unwrap().success());
+    child.wait().unwrap().code()
+}
+
+fn rows(out: &Path) -> usize {
+    std::fs::read_to_string(out.join("timeseries.csv")).map(|s| s.lines().count()).unwrap_or(0)
+}
+
+#[test]
+fn sigint_then_resume_is_bit_identical() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    let st =
+        sloshsph().args(["run", "cases/ono2007-sloshing.toml", "--out"]).arg(&a).args(args("cpu", "3.0", &[])).status();
+    assert!(st.unwrap().success());
+    assert_eq!(interrupt(&b, "cpu", "3.0", &[], |o| rows(o) > 120, "-INT"), Some(130));
+    let st = sloshsph().args(["run", "--backend", "cpu", "--quiet", "--resume"]).arg(&b).status().unwrap();
+    assert!(st.success());
+    same_outputs(&a, &b, &OUTPUTS);
+    assert!(!b.join("checkpoint.bin").exists(), "a completed run keeps no checkpoint");
+}
+
+/// SIGKILL (no handler runs) after a periodic checkpoint: the CSVs hold rows past it, which the
+/// resume cuts off and rewrites identically.
+#[test]
+fn sigkill_after_a_periodic_checkpoint_then_resume_is_bit_identical() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    let st =
+        sloshsph().args(["run", "cases/ono2007-sloshing.toml", "--out"]).arg(&a).args(args("cpu", "3.0", &[])).status();
+    assert!(st.unwrap().success());
+    let ready = |o: &Path| o.join("checkpoint.bin").exists() && rows(o) > 100;
+    let code = interrupt(&b, "cpu", "3.0", &["output.checkpoint_every=500"], ready, "-KILL");
+    assert_eq!(code, None, "killed by a signal");
+    let st = sloshsph().args(["run", "--backend", "cpu", "--quiet", "--resume"]).arg(&b).status().unwrap();
+    assert!(st.success());
+    same_outputs(&a, &b, &OUTPUTS);
+}
+
+/// A chain: interrupted, resumed and interrupted again, resumed to the end.
+#[test]
+fn a_chain_of_interrupts_and_resumes_is_bit_identical() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    let st =
+        sloshsph().args(["run", "cases/ono2007-sloshing.toml", "--out"]).arg(&a).args(args("cpu", "3.0", &[])).status();
+    assert!(st.unwrap().success());
+    assert_eq!(interrupt(&b, "cpu", "3.0", &[], |o| rows(o) > 30, "-TERM"), Some(130));
+    let first = rows(&b);
+    let mut child = sloshsph().args(["run", "--backend", "cpu", "--quiet", "--resume"]).arg(&b).spawn().unwrap();
+    let t0 = Instant::now();
+    while rows(&b) < first + 60 && t0.elapsed() < Duration::from_secs(120) {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    assert!(Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap().success());
+    assert_eq!(child.wait().unwrap().code(), Some(130));
+    let st = sloshsph().args(["run", "--backend", "cpu", "--quiet", "--resume"]).arg(&b).status().unwrap();
+    assert!(st.success());
+    same_outputs(&a, &b, &OUTPUTS);
+}
+
 #[test]
 fn resume_from_a_periodic_checkpoint_on_the_gpu_is_bit_identical() {
     let dir = tempfile::tempdir().unwrap();
     let (a, b) = (dir.path().join("a"), dir.path().join("b"));
-    // Checkpoints every 700 steps: the last one, at step 2100, is left when the run completes.
     let st = sloshsph()
         .args(["run", "cases/ono2007-sloshing.toml", "--out"])
         .arg(&a)
@@ -93,15 +173,17 @@ fn resume_from_a_periodic_checkpoint_on_the_gpu_is_bit_identical() {
     assert!(st.success());
     let st = sloshsph()
         .args(["run", "cases/ono2007-sloshing.toml", "--out"])
-        .arg(&b)
+        .arg(dir.path().join("c"))
         .args(args("gpu", "2.6", &["output.checkpoint_every=700"]))
         .status()
         .unwrap();
     assert!(st.success());
     let files = ["timeseries.csv", "wall_pressure.csv", "particles/002500.csv", "fluid.pvd"];
     // Checkpointing does not perturb the run…
-    same_outputs(&a, &b, &files);
-    // … and resuming from step 2100 rewrites the rest identically.
+    same_outputs(&a, &dir.path().join("c"), &files);
+    // … and killing it after a checkpoint and resuming rewrites the rest identically.
+    let ready = |o: &Path| o.join("checkpoint.bin").exists();
+    assert_eq!(interrupt(&b, "gpu", "2.6", &["output.checkpoint_every=700"], ready, "-KILL"), None);
     let st = sloshsph().args(["run", "--backend", "gpu", "--quiet", "--resume"]).arg(&b).status().unwrap();
     assert!(st.success());
     same_outputs(&a, &b, &files);
