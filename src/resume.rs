@@ -148,8 +148,14 @@ fn check_history(name: &str, h: &Header, case: &Case) -> Result<Vec<Pending>, Ru
     let setup = Setup::from_case(case);
     let watched = setup.probes.all().len();
     let half = case.output.time_window as u64;
-    if h.window.len() as u64 > 2 * half + 1 || (h.step > 0 && h.window.is_empty()) {
-        return Err(err(format!("{} time-window samples, the window holds up to {}", h.window.len(), 2 * half + 1)));
+    // The window holds the last 2N + 1 steps before the checkpoint (fewer near the start).
+    if h.window.len() as u64 != h.step.min(2 * half + 1) {
+        let expect = h.step.min(2 * half + 1);
+        return Err(err(format!(
+            "{} time-window samples at step {}, the window holds {expect}",
+            h.window.len(),
+            h.step
+        )));
     }
     for (k, (step, v)) in h.window.iter().enumerate() {
         let expect = h.step.checked_sub((h.window.len() - k) as u64);

@@ -104,6 +104,11 @@ proptest! {
     }
 }
 
+/// Checkpoint cases copy a run directory each: 1000 unless `PROPTEST_CASES` says.
+fn checkpoint_cases() -> u32 {
+    std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(1000)
+}
+
 /// A real interrupted run: the paper case stopped (as by Ctrl-C) after its first batch, with
 /// its checkpoint. Made once; each fuzz case works on a copy.
 static RUN: LazyLock<(tempfile::TempDir, Vec<u8>)> = LazyLock::new(|| {
@@ -231,7 +236,7 @@ fn mutate(ck: &[u8], op: u8, pick: usize, k: u8, byte: u8) -> Vec<u8> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: cases().min(1000), failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: checkpoint_cases(), failure_persistence: None, ..ProptestConfig::default() })]
 
     /// A mutated checkpoint is refused or accepted by the resume checks, never a panic, and the
     /// checks change no file of the run.

@@ -216,21 +216,14 @@ fn a_record_missing_on_resume_is_bad_input() {
     fs::write(d.path().join("rec.csv"), rec).unwrap();
     let c = record_case(d.path(), "rec.csv", "csv", "units = \"m/s2\"");
     let o = d.path().join("run");
-    let mut child = sloshsph()
+    let child = sloshsph()
         .arg("run")
         .arg(&c)
         .args(["--backend", "cpu", "--quiet", "--set", "time.end=3.0", "--set", "time.settling=0.2", "--out"])
         .arg(&o)
         .spawn()
         .unwrap();
-    let t0 = std::time::Instant::now();
-    while fs::read_to_string(o.join("timeseries.csv")).map_or(0, |s| s.lines().count()) < 5
-        && t0.elapsed().as_secs() < 120
-    {
-        std::thread::sleep(std::time::Duration::from_millis(10));
-    }
-    assert!(std::process::Command::new("kill").args(["-TERM", &child.id().to_string()]).status().unwrap().success());
-    assert_eq!(child.wait().unwrap().code(), Some(130));
+    interrupt_after_rows(child, &o, 5, "-TERM");
     fs::remove_file(d.path().join("rec.csv")).unwrap();
     let out = resume(&o, &[]);
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));

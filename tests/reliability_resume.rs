@@ -24,20 +24,13 @@ fn refused_unchanged(dir: &Path, extra: &[&str], says: &str) {
 fn resume_refuses_an_override_that_changes_a_cfl_dt() {
     let d = tempfile::tempdir().unwrap();
     let o = d.path().join("db");
-    let mut child = sloshsph()
+    let child = sloshsph()
         .args(["run", "cases/dam-break.toml", "--backend", "cpu", "--quiet", "--out"])
         .arg(&o)
         .args(["--set", "time.end=0.6"])
         .spawn()
         .unwrap();
-    let t0 = std::time::Instant::now();
-    while fs::read_to_string(o.join("timeseries.csv")).map_or(0, |s| s.lines().count()) < 5
-        && t0.elapsed().as_secs() < 120
-    {
-        std::thread::sleep(std::time::Duration::from_millis(10));
-    }
-    assert!(std::process::Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap().success());
-    assert_eq!(child.wait().unwrap().code(), Some(130));
+    interrupt_after_rows(child, &o, 5, "-INT");
     refused_unchanged(&o, &["--set", "scheme.b=4.0e5"], "time step");
     let dt = summary(&o)["resolved"]["dt"].as_f64().unwrap();
     let out = resume(&o, &["--set", "scheme.b=4.0e5", "--set", &format!("time.dt={dt}")]);
@@ -86,21 +79,14 @@ fn resume_from_another_directory_finds_the_same_record() {
         .chain((0..400).map(|i| format!("{},{}\n", i as f64 * 0.01, (i as f64 * 0.3).sin())))
         .collect();
     fs::write(work.join("rec.csv"), &rec).unwrap();
-    let mut child = sloshsph()
+    let child = sloshsph()
         .current_dir(d.path())
         .args(["run", "work/case.toml", "--backend", "cpu", "--quiet", "--out", "run"])
         .args(["--set", "time.end=3.0", "--set", "time.settling=0.2"])
         .spawn()
         .unwrap();
     let o = d.path().join("run");
-    let t0 = std::time::Instant::now();
-    while fs::read_to_string(o.join("timeseries.csv")).map_or(0, |s| s.lines().count()) < 5
-        && t0.elapsed().as_secs() < 120
-    {
-        std::thread::sleep(std::time::Duration::from_millis(10));
-    }
-    assert!(std::process::Command::new("kill").args(["-TERM", &child.id().to_string()]).status().unwrap().success());
-    assert_eq!(child.wait().unwrap().code(), Some(130));
+    interrupt_after_rows(child, &o, 5, "-TERM");
     // A file of the same relative name elsewhere: from `work/` "work/rec.csv" does not exist,
     // and ./rec.csv there is another record.
     fs::create_dir_all(work.join("work")).unwrap();

@@ -72,20 +72,26 @@ pub fn interrupted_run(out: &Path, end: &str, extra: &[&str]) {
 
 /// As `interrupted_run`, once timeseries.csv holds `rows` lines.
 pub fn interrupted_after(out: &Path, end: &str, extra: &[&str], rows: usize) {
-    let mut child = sloshsph()
+    let child = sloshsph()
         .args(["run", PAPER, "--backend", "cpu", "--quiet", "--out"])
         .arg(out)
         .args(["--set", &format!("time.end={end}"), "--set", "time.settling=0.2"])
         .args(extra)
         .spawn()
         .unwrap();
+    interrupt_after_rows(child, out, rows, "-TERM");
+}
+
+/// Sends `sig` to the run once `out/timeseries.csv` holds `rows` lines; the run must exit with
+/// 130 and leave its checkpoint.
+pub fn interrupt_after_rows(mut child: std::process::Child, out: &Path, rows: usize, sig: &str) {
     let t0 = std::time::Instant::now();
     while std::fs::read_to_string(out.join("timeseries.csv")).map_or(0, |s| s.lines().count()) < rows
         && t0.elapsed().as_secs() < 120
     {
         std::thread::sleep(std::time::Duration::from_millis(10));
     }
-    assert!(Command::new("kill").args(["-TERM", &child.id().to_string()]).status().unwrap().success());
+    assert!(Command::new("kill").args([sig, &child.id().to_string()]).status().unwrap().success());
     assert_eq!(child.wait().unwrap().code(), Some(130));
     assert!(out.join("checkpoint.bin").exists());
 }
