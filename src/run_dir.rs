@@ -137,6 +137,8 @@ impl RunDir {
             for f in &old.files {
                 remove_written(dir, f)?;
             }
+            // The manifest's own temporary file, left by a run killed while it saved it.
+            let _ = fs::remove_file(dir.join(format!("{MANIFEST}{TMP_SUFFIX}")));
         }
         let rd = RunDir {
             path: dir.to_path_buf(),

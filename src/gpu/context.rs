@@ -170,3 +170,16 @@ pub fn open(
     device.set_device_lost_callback(move |reason, msg| record(&f2, format!("the device was lost ({reason:?}): {msg}")));
     Ok(GpuContext { device, queue, info, timestamps, fault })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `auto` (hardware_only, no adapter name) never initialises GL; asking for it does.
+    #[test]
+    fn auto_leaves_gl_alone() {
+        assert!(!backends(false).contains(Backends::GL));
+        assert!(backends(false).contains(Backends::VULKAN));
+        assert!(backends(true).contains(Backends::GL));
+    }
+}
