@@ -284,6 +284,12 @@ impl StepState {
         T::of(a).expect("element type")
     }
 
+    pub fn get_mut<T: ElemType>(&mut self, name: &str) -> &mut Vec<T> {
+        let (_, a) =
+            self.fields.iter_mut().find(|(n, _)| *n == name).unwrap_or_else(|| panic!("no state field {name:?}"));
+        T::of_mut(a).expect("element type")
+    }
+
     pub fn particles(&self) -> usize {
         self.fields.first().map_or(0, |(_, a)| a.len())
     }

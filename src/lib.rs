@@ -6,7 +6,8 @@
 //! fields declared once) → `passes` (the registry: each pass's WGSL, bindings and CPU twin) →
 //! `schemes` (fields + the recorded step) → `engine` (the CPU and GPU engines that run a
 //! recording) → `simulation` (stepping) → `probes` (what the paper measures) → `theory`
-//! (Housner, hydrostatics) → `output` and `run` (files).
+//! (Housner, hydrostatics) → `output`, `run`, `run_dir` (who owns the output directory) and
+//! `resume` (files); `design` (design quantities) and `sweep` (many runs).
 
 pub mod bench;
 pub mod case;
@@ -26,7 +27,9 @@ pub mod plot;
 pub mod probes;
 pub mod records;
 pub mod report;
+pub mod resume;
 pub mod run;
+pub mod run_dir;
 pub mod schemes;
 pub mod setup;
 pub mod simulation;

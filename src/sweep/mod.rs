@@ -99,7 +99,7 @@ pub fn run_one(dir: &Path, index: usize, threads: usize, backend: BackendChoice)
             eprintln!("point {index} failed: {}", s.message.unwrap_or_default());
             Ok(Outcome::Failed)
         }
-        Err(e @ RunError::OutputDir(_)) => Err(bad(e.to_string())),
+        Err(e @ RunError::BadInput(_)) => Err(bad(e.to_string())),
         Err(e) => Err((EXIT_FAILED, e.to_string())),
     }
 }
