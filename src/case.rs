@@ -905,19 +905,38 @@ pub fn f32_representable(v: f64) -> bool {
 /// Upper bound on the number of steps of one run.
 pub const MAX_STEPS: f64 = 1.0e9;
 
+impl Excitation {
+    /// Reads the record file this excitation names, in its format and units (for a record case).
+    pub fn read_record(&self) -> Result<crate::records::Record, crate::records::RecordError> {
+        use crate::records::{Record, RecordFormat, Units};
+        let format = match self.format.unwrap_or(RecordFileFormat::Csv) {
+            RecordFileFormat::Csv => RecordFormat::Csv,
+            RecordFileFormat::At2 => RecordFormat::At2,
+            RecordFileFormat::Knet => RecordFormat::Knet,
+        };
+        let units = match self.units.unwrap_or(RecordUnits::Ms2) {
+            RecordUnits::Ms2 => Units::MetresPerSecond2,
+            RecordUnits::G => Units::G,
+            RecordUnits::Gal => Units::Gal,
+        };
+        Record::read(Path::new(self.file.as_deref().unwrap_or("")), format, self.column.as_deref(), units)
+    }
+}
+
 impl LoadedCase {
     /// Reads the record of a `kind = "record"` case, turning its errors into case errors.
     pub fn check_record(&self) -> Result<(), CaseError> {
         if self.case.excitation.kind != ExcitationKind::Record {
             return Ok(());
         }
-        let forcing = crate::excitation::Forcing::from_case(&self.case).map_err(|e| CaseError {
+        let record = self.case.excitation.read_record().map_err(|e| CaseError {
             file: e.file.clone(),
             line: e.line,
             field: "excitation.file".into(),
             message: format!("{} (the record named in {})", e.message, self.file),
         })?;
-        if let crate::excitation::Forcing::Record { record, scale, .. } = &forcing {
+        let scale = self.case.excitation.scale.unwrap_or(1.0);
+        {
             let peak = record.a.iter().fold(0.0f64, |m, a| m.max(a.abs()));
             if !f32_representable(peak * scale) || !f32_representable(peak) {
                 return Err(self.error(

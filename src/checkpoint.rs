@@ -53,20 +53,6 @@ pub struct Header {
     pub record_hash: Option<u64>,
 }
 
-/// 64-bit FNV-1a: a checksum against truncation and bit rot (not against a forger).
-pub fn fnv1a(bytes: &[u8]) -> u64 {
-    fnv1a_continue(0xcbf2_9ce4_8422_2325, bytes)
-}
-
-/// FNV-1a of the bytes hashed into `h` followed by `bytes` (the hash is its own running state).
-pub fn fnv1a_continue(mut h: u64, bytes: &[u8]) -> u64 {
-    for &b in bytes {
-        h ^= b as u64;
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    h
-}
-
 /// The particle state as bytes: each checkpointed field of the scheme in declared order, by id
 /// (positions, half-step velocities, predicted velocities, kinds).
 pub fn encode_state(state: &StepState) -> Vec<u8> {
@@ -89,7 +75,7 @@ pub fn encode(header: &Header, state: &StepState) -> Result<Vec<u8>, String> {
     buf.extend_from_slice(&(json.len() as u64).to_le_bytes());
     buf.extend_from_slice(&json);
     buf.extend_from_slice(&encode_state(state));
-    let sum = fnv1a(&buf);
+    let sum = crate::checksum::fnv1a(&buf);
     buf.extend_from_slice(&sum.to_le_bytes());
     Ok(buf)
 }
@@ -105,7 +91,7 @@ pub fn decode(name: &str, data: &[u8]) -> Result<(Header, StepState), String> {
         return Err(bad("not a sloshsph checkpoint of this version (SLOSHCK2)"));
     }
     let (body, sum) = data.split_at(data.len() - 8);
-    if fnv1a(body) != u64::from_le_bytes(sum.try_into().expect("8 bytes")) {
+    if crate::checksum::fnv1a(body) != u64::from_le_bytes(sum.try_into().expect("8 bytes")) {
         return Err(bad("checksum mismatch: the file is damaged or was edited"));
     }
     let hl = u64::from_le_bytes(body[8..16].try_into().expect("8 bytes"));

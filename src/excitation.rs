@@ -8,8 +8,7 @@
 //!   0 before the start and after the end of the record.
 
 use crate::case::{Case, ExcitationKind};
-use crate::records::{Record, RecordError, RecordFormat, Units};
-use std::path::Path;
+use crate::records::{Record, RecordError};
 use std::sync::Arc;
 
 /// The horizontal forcing of a case, with its record loaded.
@@ -32,18 +31,7 @@ impl Forcing {
                 start: case.time.settling,
             },
             ExcitationKind::Record => {
-                let file = e.file.as_deref().unwrap_or("");
-                let format = match e.format.unwrap_or(crate::case::RecordFileFormat::Csv) {
-                    crate::case::RecordFileFormat::Csv => RecordFormat::Csv,
-                    crate::case::RecordFileFormat::At2 => RecordFormat::At2,
-                    crate::case::RecordFileFormat::Knet => RecordFormat::Knet,
-                };
-                let units = match e.units.unwrap_or(crate::case::RecordUnits::Ms2) {
-                    crate::case::RecordUnits::Ms2 => Units::MetresPerSecond2,
-                    crate::case::RecordUnits::G => Units::G,
-                    crate::case::RecordUnits::Gal => Units::Gal,
-                };
-                let record = Record::read(Path::new(file), format, e.column.as_deref(), units)?;
+                let record: Record = e.read_record()?;
                 Forcing::Record {
                     record: Arc::new(record),
                     scale: e.scale.unwrap_or(1.0),

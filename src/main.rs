@@ -2,7 +2,8 @@
 
 use clap::{Parser, Subcommand, ValueEnum};
 use sloshsph::case::Case;
-use sloshsph::run::{RunOptions, exit, run_case};
+use sloshsph::exit;
+use sloshsph::run::{RunOptions, run_case};
 use sloshsph::simulation::BackendChoice;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -216,7 +217,7 @@ fn install_signal_handler() {
 fn report_in(run_dir: &std::path::Path) -> Result<PathBuf, (u8, String)> {
     let mut owner = match sloshsph::run_dir::RunDir::open(run_dir) {
         Ok(d) => Some(d),
-        Err(e @ sloshsph::run::RunError::Busy(_)) => return Err((e.exit_code(), e.to_string())),
+        Err(e @ sloshsph::exit::RunError::Busy(_)) => return Err((e.exit_code(), e.to_string())),
         Err(_) => None,
     };
     let before = sloshsph::run_dir::listing(run_dir, "report");

@@ -53,7 +53,7 @@ struct Counted {
 impl Write for Counted {
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
         let n = self.file.write(buf)?;
-        self.hash = crate::checkpoint::fnv1a_continue(self.hash, &buf[..n]);
+        self.hash = crate::checksum::fnv1a_continue(self.hash, &buf[..n]);
         self.len += n as u64;
         Ok(n)
     }
@@ -75,7 +75,7 @@ pub struct CsvOut {
 impl CsvOut {
     pub fn create(path: PathBuf) -> Result<Self, String> {
         let file = File::create(&path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
-        let h = crate::checkpoint::fnv1a(&[]);
+        let h = crate::checksum::fnv1a(&[]);
         let counted = Counted { file, len: 0, hash: h };
         Ok(CsvOut { w: Some(csv::Writer::from_writer(counted)), path, committed: (0, h) })
     }
@@ -164,4 +164,15 @@ pub fn snapshot_name(step: u64) -> String {
 /// `summary.json` (or any JSON value) as text.
 pub fn json_text<T: Serialize>(value: &T) -> Result<Vec<u8>, String> {
     serde_json::to_string_pretty(value).map(|t| (t + "\n").into_bytes()).map_err(|e| e.to_string())
+}
+
+/// An output step waiting for the later half of its time window.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Pending {
+    pub step: u64,
+    pub t: f64,
+    pub a_x: f64,
+    pub surface: crate::probes::Surface,
+    pub kinetic_energy: f64,
 }

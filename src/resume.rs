@@ -5,9 +5,10 @@
 use crate::case::{Case, LoadedCase};
 use crate::checkpoint::{self, Header};
 use crate::dim::Vector;
+use crate::exit::RunError;
 use crate::fields::StepState;
+use crate::output::Pending;
 use crate::params::{KIND_FLUID, KIND_WALL};
-use crate::run::{Pending, RunError};
 use crate::run_dir::RunDir;
 use crate::setup::Setup;
 use std::io::Read;
@@ -218,7 +219,7 @@ fn check_csv(dir: &Path, rel: &str, len: u64, hash: u64, rd: &RunDir) -> Result<
     std::fs::File::open(&path)
         .and_then(|f| f.take(len).read_to_end(&mut prefix))
         .map_err(|e| RunError::Io(format!("cannot read {}: {e}", path.display())))?;
-    if checkpoint::fnv1a(&prefix) != hash {
+    if crate::checksum::fnv1a(&prefix) != hash {
         return Err(bad(format!(
             "cannot resume: the first {len} bytes of {} differ from those the checkpoint recorded: the file was changed",
             path.display()
@@ -247,5 +248,5 @@ pub fn record_hash(case: &Case) -> Result<Option<u64>, String> {
     }
     let file = case.excitation.file.as_deref().unwrap_or("");
     let text = crate::records::read_regular_text(Path::new(file), 512 << 20).map_err(|e| format!("{file}: {e}"))?;
-    Ok(Some(checkpoint::fnv1a(text.as_bytes())))
+    Ok(Some(crate::checksum::fnv1a(text.as_bytes())))
 }

@@ -1,8 +1,10 @@
 //! `sloshsph run`: a case from start to end with every output of the README.
 
 use crate::case::LoadedCase;
+use crate::exit::RunError;
+use crate::output::Pending;
 use crate::output::{self, CsvOut, SnapshotParticle, TimeseriesRow, WallPressureRow};
-use crate::probes::{Surface, TimeWindow};
+use crate::probes::TimeWindow;
 use crate::run_dir::RunDir;
 use crate::simulation::{BackendChoice, GPU_BATCH, Simulation};
 use crate::theory::Side;
@@ -64,81 +66,6 @@ pub struct Counts {
     pub fluid: usize,
     pub wall: usize,
     pub total: usize,
-}
-
-/// An output step waiting for the later half of its time window.
-#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Pending {
-    pub step: u64,
-    pub t: f64,
-    pub a_x: f64,
-    pub surface: Surface,
-    pub kinetic_energy: f64,
-}
-
-/// The exit codes of `sloshsph` (docs/reliability.md has the table and the tests).
-pub mod exit {
-    /// The run completed (or the command did what it was asked).
-    pub const SUCCESS: u8 = 0;
-    /// The run failed midway (a blow-up, a lost device): outputs and the last good state are kept.
-    pub const FAILED: u8 = 1;
-    /// Bad input: a case, `--set`, an argument, a checkpoint or an output directory was refused
-    /// before anything was written.
-    pub const BAD_INPUT: u8 = 2;
-    /// The backend asked for (`--backend gpu`, `--adapter`) cannot start.
-    pub const BACKEND: u8 = 3;
-    /// An output could not be written (a full disk, no permission).
-    pub const IO: u8 = 4;
-    /// The output directory is in use by another run.
-    pub const BUSY: u8 = 5;
-    /// Interrupted (Ctrl-C, SIGTERM): the checkpoint is written; a second signal exits at once.
-    pub const INTERRUPTED: u8 = 130;
-}
-
-/// Why `run_case` stopped without a summary of a run, each with its exit code.
-#[derive(Debug)]
-pub enum RunError {
-    /// Refused before anything was written: the output directory, the checkpoint, `--resume`.
-    BadInput(String),
-    /// The chosen backend could not start (no adapter, a missing limit).
-    Backend(String),
-    /// Writing an output failed.
-    Io(String),
-    /// Another run holds the output directory's lock.
-    Busy(String),
-}
-
-impl RunError {
-    pub fn exit_code(&self) -> u8 {
-        match self {
-            RunError::BadInput(_) => exit::BAD_INPUT,
-            RunError::Backend(_) => exit::BACKEND,
-            RunError::Io(_) => exit::IO,
-            RunError::Busy(_) => exit::BUSY,
-        }
-    }
-}
-
-impl std::fmt::Display for RunError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            RunError::BadInput(m) | RunError::Io(m) | RunError::Busy(m) => f.write_str(m),
-            RunError::Backend(m) => {
-                write!(f, "{m}. The CPU backend runs everywhere: --backend cpu")?;
-                if m.contains("adapter") && m.to_lowercase().contains("vulkan") || m.contains("sees no adapter") {
-                    write!(f, "; a software Vulkan adapter (lavapipe) comes with the package mesa-vulkan-drivers")?;
-                }
-                Ok(())
-            }
-        }
-    }
-}
-
-impl From<String> for RunError {
-    fn from(m: String) -> Self {
-        RunError::Io(m)
-    }
 }
 
 /// Set by the first Ctrl-C / SIGTERM: the run writes a checkpoint after the current batch and

@@ -3,7 +3,7 @@
 //! exactly the files of the manifest, never a file the run did not write, and never through a
 //! symbolic link; a run never overwrites a file it did not write (docs/reliability.md).
 
-use crate::run::RunError;
+use crate::exit::RunError;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeSet;
 use std::fs::{self, File};
@@ -34,7 +34,7 @@ pub struct RunDir {
 /// A new run id: distinct for runs started at different times or by different processes.
 fn new_run_id() -> u64 {
     let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_nanos());
-    crate::checkpoint::fnv1a(&[nanos.to_le_bytes().as_slice(), &std::process::id().to_le_bytes()].concat())
+    crate::checksum::fnv1a(&[nanos.to_le_bytes().as_slice(), &std::process::id().to_le_bytes()].concat())
 }
 
 /// Entries of `dir` other than the lock file.

@@ -162,7 +162,7 @@ fn assemble(json: &[u8], hl: u64, payload: &[u8]) -> Vec<u8> {
     b.extend_from_slice(&hl.to_le_bytes());
     b.extend_from_slice(json);
     b.extend_from_slice(payload);
-    let sum = sloshsph::checkpoint::fnv1a(&b);
+    let sum = sloshsph::checksum::fnv1a(&b);
     b.extend_from_slice(&sum.to_le_bytes());
     b
 }

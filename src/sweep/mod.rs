@@ -17,16 +17,17 @@ pub mod slurm;
 pub mod spec;
 
 use crate::case::Case;
-use crate::run::{RunError, RunOptions};
+use crate::exit::RunError;
+use crate::run::RunOptions;
 use crate::simulation::BackendChoice;
 use manifest::{Manifest, State};
 use std::path::Path;
 
 /// Exit statuses of the sweep commands (as for `run`): 0 done, 1 a run failed, 2 bad input,
 /// 130 interrupted.
-pub const EXIT_FAILED: u8 = 1;
-pub const EXIT_BAD_INPUT: u8 = 2;
-pub const EXIT_INTERRUPTED: u8 = 130;
+pub const EXIT_FAILED: u8 = crate::exit::FAILED;
+pub const EXIT_BAD_INPUT: u8 = crate::exit::BAD_INPUT;
+pub const EXIT_INTERRUPTED: u8 = crate::exit::INTERRUPTED;
 
 /// Expands the sweep file and writes (or checks) the manifest in `out`.
 pub fn prepare(sweep_file: &Path, out: &Path) -> Result<Manifest, String> {
