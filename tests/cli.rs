@@ -174,8 +174,12 @@ fn bad_cases_are_refused_with_the_field_named() {
 fn bench_smoke_test_writes_csv_and_plot() {
     let dir = tempfile::tempdir().unwrap();
     let csv = dir.path().join("bench.csv");
+    // Both backends where wgpu sees an adapter (lavapipe, else llvmpipe GL); the CPU alone without.
+    let adapter = common::gpu::adapter();
     let o = sloshsph()
-        .args(["bench", "--backend", "both", "--factors", "1,2", "--steps", "4", "--warmup", "2", "--out"])
+        .args(["bench", "--backend", if adapter.is_some() { "both" } else { "cpu" }])
+        .args(adapter.iter().flat_map(|a| ["--adapter", a]))
+        .args(["--factors", "1,2", "--steps", "4", "--warmup", "2", "--out"])
         .arg(&csv)
         .output()
         .unwrap();
@@ -189,8 +193,9 @@ fn bench_smoke_test_writes_csv_and_plot() {
         assert!(header.contains(&col), "missing {col}");
     }
     let rows: Vec<&str> = lines.collect();
-    assert_eq!(rows.len(), 4, "{text}");
-    assert!(rows.iter().filter(|r| r.starts_with("gpu,")).count() == 2);
+    let gpu_rows = if adapter.is_some() { 2 } else { 0 };
+    assert_eq!(rows.len(), 2 + gpu_rows, "{text}");
+    assert!(rows.iter().filter(|r| r.starts_with("gpu,")).count() == gpu_rows);
     assert!(rows.iter().filter(|r| r.starts_with("cpu,")).count() == 2);
     // 1 886 particles at k = 1 and 6 236 at k = 2 (fluid 50·25·k², walls of 3 layers).
     assert!(rows.iter().any(|r| r.contains(",1886,")) && rows.iter().any(|r| r.contains(",6236,")));

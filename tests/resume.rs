@@ -5,6 +5,8 @@ use std::path::Path;
 use std::process::Command;
 use std::time::{Duration, Instant};
 
+mod common;
+
 fn sloshsph() -> Command {
     Command::new(env!("CARGO_BIN_EXE_sloshsph"))
 }
@@ -81,6 +83,8 @@ fn sigterm_then_resume_is_bit_identical_to_an_uninterrupted_run() {
 
 #[test]
 fn resume_from_a_periodic_checkpoint_on_the_gpu_is_bit_identical() {
+    // lavapipe where there is a Vulkan driver, else llvmpipe GL; skipped without any adapter.
+    let Some(adapter) = common::gpu::adapter() else { return };
     let dir = tempfile::tempdir().unwrap();
     let (a, b) = (dir.path().join("a"), dir.path().join("b"));
     // Checkpoints every 700 steps: the last one, at step 2100, is left when the run completes.
@@ -88,6 +92,7 @@ fn resume_from_a_periodic_checkpoint_on_the_gpu_is_bit_identical() {
         .args(["run", "cases/ono2007-sloshing.toml", "--out"])
         .arg(&a)
         .args(args("gpu", "2.6", &[]))
+        .args(["--adapter", adapter])
         .status()
         .unwrap();
     assert!(st.success());
@@ -95,6 +100,7 @@ fn resume_from_a_periodic_checkpoint_on_the_gpu_is_bit_identical() {
         .args(["run", "cases/ono2007-sloshing.toml", "--out"])
         .arg(&b)
         .args(args("gpu", "2.6", &["output.checkpoint_every=700"]))
+        .args(["--adapter", adapter])
         .status()
         .unwrap();
     assert!(st.success());
@@ -102,7 +108,11 @@ fn resume_from_a_periodic_checkpoint_on_the_gpu_is_bit_identical() {
     // Checkpointing does not perturb the run…
     same_outputs(&a, &b, &files);
     // … and resuming from step 2100 rewrites the rest identically.
-    let st = sloshsph().args(["run", "--backend", "gpu", "--quiet", "--resume"]).arg(&b).status().unwrap();
+    let st = sloshsph()
+        .args(["run", "--backend", "gpu", "--adapter", adapter, "--quiet", "--resume"])
+        .arg(&b)
+        .status()
+        .unwrap();
     assert!(st.success());
     same_outputs(&a, &b, &files);
     let summary: serde_json::Value =

@@ -1,6 +1,8 @@
 #![allow(dead_code)]
 use sloshsph::case::{Case, LoadedCase};
 
+pub mod gpu;
+
 pub const PAPER: &str = include_str!("../../cases/ono2007-sloshing.toml");
 
 pub fn paper(overrides: &[&str]) -> LoadedCase {
