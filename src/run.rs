@@ -209,6 +209,8 @@ fn drive(
             (TimeWindow::from_samples(case.output.time_window, h.window), pending.into(), h.vtk_index, h.step)
         }
     };
+    // The rate in summary.json counts only the steps this process ran (a resumed run starts at n).
+    let first_step = n;
     let mut interrupted = false;
     let dx = case.particles.spacing;
     let n_left = sim.wall_probes.left.len();
@@ -367,7 +369,8 @@ fn drive(
         steps_done: sim.step,
         t_end: sim.time_of(sim.step),
         wall_seconds: wall,
-        particle_steps_per_second: (sim.step as f64 * (sim.n_fluid + sim.n_wall) as f64) / wall.max(1e-9),
+        particle_steps_per_second: ((sim.step - first_step) as f64 * (sim.n_fluid + sim.n_wall) as f64)
+            / wall.max(1e-9),
         status: if failure.is_some() {
             "failed".into()
         } else if interrupted {
