@@ -464,6 +464,34 @@ impl Case {
         Ok(loaded)
     }
 
+    /// What is valid but probably not what the user meant: (field, message) pairs. A run that
+    /// ends before its excitation starts is only settling (a smoke run, or `study spacing` with a
+    /// short `time.end`), so it is allowed, and said.
+    pub fn warnings(&self) -> Vec<(String, String)> {
+        let (t, e) = (&self.time, &self.excitation);
+        let start = match e.kind {
+            ExcitationKind::None => return Vec::new(),
+            ExcitationKind::Sinusoid => ("time.settling", t.settling),
+            ExcitationKind::Record => ("excitation.start", e.start.unwrap_or(t.settling)),
+        };
+        if start.1 < t.end {
+            return Vec::new();
+        }
+        vec![(
+            start.0.to_string(),
+            format!(
+                "the excitation starts at {} s, not before time.end = {} s: this run is settling only, \
+                 with no shaking. For a short run with shaking shorten {} (e.g. --set {}={}); to settle \
+                 only, say so with --set excitation.kind=none",
+                start.1,
+                t.end,
+                start.0,
+                start.0,
+                t.end / 2.0
+            ),
+        )]
+    }
+
     /// Semantic checks; returns (field, message) for the first violation.
     pub fn validate(&self) -> Result<(), (String, String)> {
         let err = |f: &str, m: String| Err((f.to_string(), m));
@@ -677,15 +705,6 @@ impl Case {
                     return err("excitation.amplitude", format!("{a} is not allowed: must be finite (m)"));
                 }
                 pos("excitation.omega", w, "the angular frequency (rad/s)")?;
-                if t.settling >= t.end {
-                    return err(
-                        "time.settling",
-                        format!(
-                            "the excitation starts at {} s, not before the end time {} s: it would never act",
-                            t.settling, t.end
-                        ),
-                    );
-                }
             }
             ExcitationKind::Record => {
                 if e.file.as_deref().is_none_or(|f| f.trim().is_empty()) {
@@ -705,12 +724,6 @@ impl Case {
                 let start = e.start.unwrap_or(t.settling);
                 if !(start.is_finite() && start >= 0.0) {
                     return err("excitation.start", format!("{start} is not allowed: must be ≥ 0 s"));
-                }
-                if start >= t.end {
-                    return err(
-                        "excitation.start",
-                        format!("the record starts at {start} s, not before the end time {} s", t.end),
-                    );
                 }
                 if e.format != Some(RecordFileFormat::Csv) && (e.column.is_some() || e.units.is_some()) {
                     return err(

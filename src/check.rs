@@ -1,6 +1,6 @@
 //! `sloshsph check CASE`: validates a case without running it and says what a run would do.
 
-use crate::case::{Case, ExcitationKind};
+use crate::case::{Case, ExcitationKind, NegativePressure};
 use crate::excitation::Forcing;
 use crate::gpu;
 use crate::setup::Setup;
@@ -29,6 +29,31 @@ pub fn step_limits(case: &Case, max_force: f64) -> StepLimits {
         },
         force: 0.25 * (h / max_force.max(1e-12)).sqrt(),
     }
+}
+
+/// The largest acoustic Courant number c₀·dt/h at which the clamped scheme has run the paper's
+/// 12 s case (its own dt = 10⁻³ s, c₀·dt/h = 1.024; docs/scheme.md, "Stability").
+pub const TESTED_ACOUSTIC_CFL: f64 = 1.03;
+
+/// Warnings about the scheme's stability, each with its reason: none for a case inside what
+/// docs/scheme.md measured (the shipped cases).
+pub fn stability_warnings(case: &Case) -> Vec<String> {
+    let cfl = case.acoustic_cfl();
+    let mut w = Vec::new();
+    match case.scheme.negative_pressure {
+        NegativePressure::Keep => w.push(
+            "scheme.negative_pressure = \"keep\" (the paper read literally) blew up within 0.6 s at every dt tried, \
+             c₀·dt/h from 0.10 to 1.02 (docs/scheme.md); \"clamp\" is the stable choice"
+                .to_string(),
+        ),
+        NegativePressure::Clamp if cfl > TESTED_ACOUSTIC_CFL => w.push(format!(
+            "c₀·dt/h = {cfl:.3} is above {TESTED_ACOUSTIC_CFL}, the largest acoustic Courant number at which \
+             scheme.negative_pressure = \"clamp\" has been shown stable (docs/scheme.md): a smaller time.dt, or \
+             time.dt = \"cfl\", is safer"
+        )),
+        NegativePressure::Clamp => {}
+    }
+    w
 }
 
 /// The report `check` prints; `gpu_adapter`: also open the adapter and check its limits.
@@ -74,12 +99,8 @@ pub fn check(case: &Case, gpu_adapter: Option<Option<&str>>) -> Result<String, S
         dt / lim.viscous,
         dt / lim.force
     );
-    if dt > lim.acoustic {
-        let _ = writeln!(
-            s,
-            "note: dt is above the acoustic limit; with negative_pressure = {:?} that can be unstable (docs/scheme.md)",
-            case.scheme.negative_pressure
-        );
+    for w in stability_warnings(case) {
+        let _ = writeln!(s, "warning: {w}");
     }
     let _ = writeln!(
         s,

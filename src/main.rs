@@ -162,10 +162,14 @@ enum Command {
 
 /// Loads and validates a case; on error prints it (file, line, field) and gives exit status 2.
 fn load_case(path: &std::path::Path, set: &[String]) -> Result<sloshsph::case::LoadedCase, ExitCode> {
-    Case::load(path, set).map_err(|e| {
+    let loaded = Case::load(path, set).map_err(|e| {
         eprintln!("error: {e}");
         ExitCode::from(2)
-    })
+    })?;
+    for (field, message) in loaded.case.warnings() {
+        eprintln!("warning: {}: {field}: {message}", path.display());
+    }
+    Ok(loaded)
 }
 
 fn main() -> ExitCode {

@@ -99,7 +99,6 @@ fn bad_cases_are_refused_with_the_field_named() {
         ("h smaller than the spacing", p.replace("h_over_dx = 1.3", "h_over_dx = 0.8"), "scheme.h_over_dx"),
         ("zero dt", p.replace("dt = 1.0e-3", "dt = 0.0"), "time.dt"),
         ("negative dt", p.replace("dt = 1.0e-3", "dt = -1.0e-3"), "time.dt"),
-        ("excitation starts after the end", p.replace("settling = 2.0", "settling = 20.0"), "time.settling"),
         ("wrong type", p.replace("end = 12.0", "end = \"long\""), "time.end"),
         ("unknown scheme", p.replace("kind = \"ono2007\"", "kind = \"sph2000\""), "scheme.kind"),
         ("gamma not allowed", p.replace("gamma = 7", "gamma = 0"), "scheme.gamma"),
