@@ -7,6 +7,7 @@ use crate::case::{Case, LoadedCase};
 use crate::cpu::CpuSolver;
 use crate::gpu::{self, PASS_NAMES};
 use crate::params::SimParams;
+use crate::plot;
 use crate::setup::Setup;
 use crate::simulation::{BackendChoice, GPU_BATCH, Simulation};
 use serde::Serialize;
@@ -45,7 +46,8 @@ pub struct BenchRow {
     pub particle_steps_per_second: f64,
     pub ns_per_particle_step: f64,
     pub mean_neighbours: f64,
-    pub gpu_bytes_per_particle: f64,
+    /// GPU memory per particle (`gpu::memory_bytes`); None for the CPU backend.
+    pub gpu_bytes_per_particle: Option<f64>,
     /// Per-pass seconds per step, in the order of `gpu::PASS_NAMES` (GPU: timestamp queries;
     /// CPU: wall-clock timers).
     #[serde(skip)]
@@ -129,7 +131,7 @@ fn run_one(case: &Case, which: BenchBackend, opts: &BenchOptions) -> Result<Benc
         particle_steps_per_second: n as f64 * opts.steps as f64 / wall,
         ns_per_particle_step: wall / (n as f64 * opts.steps as f64) * 1e9,
         mean_neighbours: 0.0,
-        gpu_bytes_per_particle: bytes as f64 / n as f64,
+        gpu_bytes_per_particle: (which == BenchBackend::Gpu).then_some(bytes as f64 / n as f64),
         passes: sim.backend.profile().unwrap_or_default(),
     })
 }
@@ -217,7 +219,7 @@ fn write_csv(path: &Path, rows: &[BenchRow]) -> Result<(), String> {
             format!("{:.1}", r.particle_steps_per_second),
             format!("{:.3}", r.ns_per_particle_step),
             format!("{:.2}", r.mean_neighbours),
-            format!("{:.1}", r.gpu_bytes_per_particle),
+            r.gpu_bytes_per_particle.map(|b| format!("{b:.1}")).unwrap_or_default(),
         ];
         for name in PASS_NAMES {
             let t =
@@ -238,7 +240,7 @@ fn write_plot(path: &Path, rows: &[BenchRow]) -> Result<(), String> {
     let ys: Vec<f64> = rows.iter().map(|r| r.wall_seconds / r.steps as f64).collect();
     let (x0, x1) = (xs.iter().cloned().fold(f64::MAX, f64::min) / 1.5, xs.iter().cloned().fold(0.0, f64::max) * 1.5);
     let (y0, y1) = (ys.iter().cloned().fold(f64::MAX, f64::min) / 2.0, ys.iter().cloned().fold(0.0, f64::max) * 2.0);
-    crate::plot::ensure_font();
+    plot::ensure_font();
     let root = SVGBackend::new(path, (800, 560)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let mut chart = ChartBuilder::on(&root)
@@ -246,9 +248,22 @@ fn write_plot(path: &Path, rows: &[BenchRow]) -> Result<(), String> {
         .margin(16)
         .x_label_area_size(48)
         .y_label_area_size(72)
-        .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+        // Ticks of our own: plotters' log ticks repeat labels and leave a range inside one decade
+        // (two sizes) without any.
+        .build_cartesian_2d(
+            (x0..x1).log_scale().with_key_points(plot::log_ticks(x0, x1)),
+            (y0..y1).log_scale().with_key_points(plot::log_ticks(y0, y1)),
+        )
         .map_err(|e| e.to_string())?;
-    chart.configure_mesh().x_desc("particles").y_desc("seconds per step").draw().map_err(|e| e.to_string())?;
+    let (xl, yl) = (plot::log_tick_label, plot::log_tick_label);
+    chart
+        .configure_mesh()
+        .x_desc("particles")
+        .y_desc("wall time per step (s)")
+        .x_label_formatter(&|v| xl(*v))
+        .y_label_formatter(&|v| yl(*v))
+        .draw()
+        .map_err(|e| e.to_string())?;
     for (name, color) in [("cpu", RED), ("gpu", BLUE)] {
         let pts: Vec<(f64, f64)> = rows
             .iter()
@@ -277,7 +292,7 @@ pub fn table(rows: &[BenchRow]) -> String {
     );
     for r in rows {
         s += &format!(
-            "{:<7} {:>2} {:>11} {:>11.1} {:>6} {:>10.3e} {:>17.3e} {:>17.1} {:>15.1}\n",
+            "{:<7} {:>2} {:>11} {:>11.1} {:>6} {:>10.3e} {:>17.3e} {:>17.1} {:>15}\n",
             r.backend,
             r.factor,
             r.particles,
@@ -286,7 +301,7 @@ pub fn table(rows: &[BenchRow]) -> String {
             r.wall_seconds / r.steps as f64,
             r.particle_steps_per_second,
             r.ns_per_particle_step,
-            r.gpu_bytes_per_particle
+            r.gpu_bytes_per_particle.map(|b| format!("{b:.1}")).unwrap_or_else(|| "-".into())
         );
     }
     s

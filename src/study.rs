@@ -104,9 +104,14 @@ pub fn spacing(
         runs.iter().map(|(k, _, _, _, rows)| (*k, rows.iter().map(|r| (r.t, f(r))).collect())).collect()
     };
     for (file, title, unit, data) in [
-        ("spacing_eta_left.png", "wave height at the left wall", "η (m)", series(&|r| r.eta_left)),
-        ("spacing_force_left.png", "load on the left wall", "N/m", series(&|r| r.force_left)),
-        ("spacing_force_right.png", "load on the right wall", "N/m", series(&|r| r.force_right)),
+        ("spacing_eta_left.png", "wave height at the left wall", "wave height η (m)", series(&|r| r.eta_left)),
+        ("spacing_force_left.png", "load on the left wall", "load per unit width F (N/m)", series(&|r| r.force_left)),
+        (
+            "spacing_force_right.png",
+            "load on the right wall",
+            "load per unit width F (N/m)",
+            series(&|r| r.force_right),
+        ),
     ] {
         let labels: Vec<String> = data.iter().map(|(k, _)| format!("dx/{k}")).collect();
         let lines: Vec<Line> = data
@@ -115,7 +120,10 @@ pub fn spacing(
             .enumerate()
             .map(|(i, ((_, pts), label))| Line { label, points: pts, color: COLOURS[i % COLOURS.len()] })
             .collect();
-        plot::lines(&out.join(file), &format!("Spacing study: {title}"), "t (s)", unit, &lines)?;
+        let title = format!("Spacing study: {title}");
+        let fig = plot::Figure { path: &out.join(file), title: &title, xlabel: "time t (s)", ylabel: unit, note: None };
+        // The y range leaves out the first half of the settling (the lattice's start-up transient).
+        plot::lines(&fig, &lines, 0.5 * ts)?;
         let _ = writeln!(md, "\n![{file}]({file})");
     }
     let path = out.join("spacing.md");

@@ -97,3 +97,51 @@ fn report_writes_every_figure_and_numbers_that_recompute() {
     let reported: f64 = line.split('|').nth(5).unwrap().trim().parse().unwrap();
     assert!((reported - ratio).abs() < 1e-3, "p2p ratio {reported} against {ratio}");
 }
+
+/// The dam break's report: the front against time (metres–seconds and Z–T, with Ritter's bound)
+/// and snapshots of the collapse, no hydrostatic figures; the front table recomputes from
+/// timeseries.csv.
+#[test]
+fn dam_break_report_gives_the_front_against_time_and_the_collapse() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let st = Command::new(env!("CARGO_BIN_EXE_sloshsph"))
+        .args(["run", "cases/dam-break.toml", "--backend", "cpu", "--quiet", "--report", "--out"])
+        .arg(&out)
+        .args(["--set", "time.end=0.31", "--set", "output.snapshot_interval=0.05"])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let rep = out.join("report");
+    let names: Vec<String> =
+        std::fs::read_dir(&rep).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    for f in ["fig1_front_position.png", "fig2_front_dimensionless.png"] {
+        assert!(names.iter().any(|n| n == f), "{f} missing: {names:?}");
+    }
+    assert_eq!(names.iter().filter(|n| n.starts_with("fig3_collapse_")).count(), 6, "{names:?}");
+    assert!(!names.iter().any(|n| n.contains("hydrostatic")), "no hydrostatic figure for a collapse: {names:?}");
+    let md = std::fs::read_to_string(rep.join("report.md")).unwrap();
+    assert!(md.contains("Ritter") && md.contains("2√(gH)"), "{md}");
+    assert_eq!(table_value(&md, "Ritter's front speed 2√(gH) (m/s)"), format!("{:.3}", 2.0 * (9.81f64 * 0.6).sqrt()));
+    let (h, rows) = csv_rows(&out.join("timeseries.csv"));
+    let (ct, cf) = (col(&h, "t"), col(&h, "front"));
+    let series: Vec<(f64, f64)> = rows.iter().map(|r| (r[ct].parse().unwrap(), r[cf].parse().unwrap())).collect();
+    let table: Vec<Vec<f64>> = md
+        .lines()
+        .skip_while(|l| !l.starts_with("| t (s) | T"))
+        .skip(2)
+        .take_while(|l| l.starts_with("| "))
+        .map(|l| l.split('|').skip(1).take(4).map(|v| v.trim().parse().unwrap()).collect())
+        .collect();
+    assert_eq!(table.len(), 4, "rows at t = 0, 0.1, 0.2, 0.3 s:\n{md}");
+    for row in &table {
+        let (t, big_t, front, z) = (row[0], row[1], row[2], row[3]);
+        let near = series.iter().min_by(|a, b| (a.0 - t).abs().total_cmp(&(b.0 - t).abs())).unwrap();
+        assert!((near.1 - front).abs() < 0.006, "front at t = {t}: {front} against {}", near.1);
+        assert!((big_t - t * (2.0 * 9.81f64 / 0.3).sqrt()).abs() < 0.006, "T at t = {t}");
+        assert!((z - front / 0.3).abs() < 0.02, "Z at t = {t}");
+    }
+    // The column is released: the front moves, never faster than Ritter's 2√(gH).
+    assert!(table[3][2] > table[0][2] + 0.2, "{table:?}");
+    assert!(table[3][2] - 0.3 <= 2.0 * (9.81f64 * 0.6).sqrt() * table[3][0], "{table:?}");
+}
