@@ -245,7 +245,7 @@ impl ColourScale<'_> {
 
 /// A range that covers [lo, hi], with ends on a round step (about a tenth of the span).
 pub fn round_range(lo: f64, hi: f64) -> (f64, f64) {
-    if !(hi > lo) {
+    if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
         return (lo, lo + 1.0);
     }
     let raw = (hi - lo) / 10.0;

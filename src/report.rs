@@ -160,8 +160,10 @@ impl Report<'_> {
     }
 }
 
-/// Fluid (x, y, p) and wall (x, y) of a snapshot.
-fn split(snap: &[SnapRow]) -> (Vec<(f64, f64, f64)>, Vec<(f64, f64)>) {
+/// Fluid particles (x, y, p) and wall particles (x, y) of a snapshot.
+type FluidAndWalls = (Vec<(f64, f64, f64)>, Vec<(f64, f64)>);
+
+fn split(snap: &[SnapRow]) -> FluidAndWalls {
     let fluid = snap.iter().filter(|p| p.kind == SnapKind::Fluid).map(|p| (p.x, p.y, p.p)).collect();
     let walls = snap.iter().filter(|p| p.kind == SnapKind::Wall).map(|p| (p.x, p.y)).collect();
     (fluid, walls)
@@ -457,12 +459,11 @@ fn wall_loads(r: &mut Report, lin: &[crate::theory::linear::LinearState], caveat
         };
         let lin_f = |k: usize| if left { lin[k].force_left } else { lin[k].force_right };
         let title = format!("Fig. 8: load on the {name} wall");
-        let note = match (caveat, from > 0.0) {
-            (Some(c), _) => Some(c.to_string()),
-            (None, true) => {
-                Some(format!("The y range leaves out t < {from} s (the start-up transient of the particle lattice)."))
-            }
-            (None, false) => None,
+        let clipped = (from > 0.0)
+            .then(|| format!("The y range leaves out t < {from} s (the start-up transient of the particle lattice)."));
+        let note = match (caveat, clipped) {
+            (Some(c), Some(k)) => Some(format!("{c} {k}")),
+            (c, k) => c.map(str::to_string).or(k),
         };
         let fig = Figure {
             path: &r.path(&format!("fig8_wall_load_{name}.png")),
@@ -579,8 +580,7 @@ fn front_table(r: &mut Report, run: &[(f64, f64)], left: f64, a: f64, t_scale: f
 /// Six snapshots spread over the run, on one colour range: 0 … ρgH of the column (`height`).
 fn collapse_snapshots(r: &mut Report, height: f64) -> Result<(), String> {
     let dt = r.case.dt();
-    let last = r.rows.last().map(|x| x.step).unwrap_or(0);
-    let steps: Vec<u64> = snapshot_steps(r.dir)?.into_iter().filter(|&s| s <= last).collect();
+    let steps = snapshot_steps(r.dir)?;
     if steps.is_empty() {
         return Err(format!("no snapshots in {}", r.dir.join("particles").display()));
     }
