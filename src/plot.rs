@@ -7,6 +7,7 @@
 //! spacing needs.
 
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 use std::path::Path;
@@ -138,6 +139,21 @@ fn with_note<'a>(
     Ok(plot)
 }
 
+type Chart<'a, 'b> = ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// The grid and the axis names of a figure, ticks labelled by `tick_label` for axis spans `span`.
+fn draw_mesh(chart: &mut Chart, fig: &Figure, span: (f64, f64)) -> Result<(), String> {
+    let (fx, fy) = (|v: &f64| tick_label(*v, span.0), |v: &f64| tick_label(*v, span.1));
+    chart
+        .configure_mesh()
+        .x_desc(fig.xlabel)
+        .y_desc(fig.ylabel)
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
+        .draw()
+        .map_err(|e| e.to_string())
+}
+
 /// Lines against a common x axis. The y range covers the points with x ≥ `y_range_from` (so a
 /// start-up transient does not set it); lines leave the frame where they go off scale.
 pub fn lines(fig: &Figure, series: &[Line], y_range_from: f64) -> Result<(), String> {
@@ -154,15 +170,7 @@ pub fn lines(fig: &Figure, series: &[Line], y_range_from: f64) -> Result<(), Str
         .y_label_area_size(78)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(|e| e.to_string())?;
-    let (fx, fy) = (|v: &f64| tick_label(*v, x1 - x0), |v: &f64| tick_label(*v, y1 - y0));
-    chart
-        .configure_mesh()
-        .x_desc(fig.xlabel)
-        .y_desc(fig.ylabel)
-        .x_label_formatter(&fx)
-        .y_label_formatter(&fy)
-        .draw()
-        .map_err(|e| e.to_string())?;
+    draw_mesh(&mut chart, fig, (x1 - x0, y1 - y0))?;
     for s in series {
         let c = s.color;
         // Runs of points inside the y range, so nothing is drawn outside the frame.
@@ -207,15 +215,7 @@ pub fn scatter_one_to_one(fig: &Figure, pts: &[(f64, f64)]) -> Result<(), String
         .y_label_area_size(70)
         .build_cartesian_2d(lo..hi, lo..hi)
         .map_err(|e| e.to_string())?;
-    let f = |v: &f64| tick_label(*v, hi - lo);
-    chart
-        .configure_mesh()
-        .x_desc(fig.xlabel)
-        .y_desc(fig.ylabel)
-        .x_label_formatter(&f)
-        .y_label_formatter(&f)
-        .draw()
-        .map_err(|e| e.to_string())?;
+    draw_mesh(&mut chart, fig, (hi - lo, hi - lo))?;
     chart.draw_series(LineSeries::new(vec![(lo, lo), (hi, hi)], BLACK.stroke_width(1))).map_err(|e| e.to_string())?;
     chart
         .draw_series(pts.iter().map(|&p| Circle::new(p, 2, RGBColor(30, 90, 200).filled())))
@@ -313,15 +313,7 @@ pub fn field(fig: &Figure, fluid: &[(f64, f64, f64)], walls: &[(f64, f64)], scal
         .y_label_area_size(56)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(|e| e.to_string())?;
-    let (fx, fy) = (|v: &f64| tick_label(*v, x1 - x0), |v: &f64| tick_label(*v, y1 - y0));
-    chart
-        .configure_mesh()
-        .x_desc(fig.xlabel)
-        .y_desc(fig.ylabel)
-        .x_label_formatter(&fx)
-        .y_label_formatter(&fy)
-        .draw()
-        .map_err(|e| e.to_string())?;
+    draw_mesh(&mut chart, fig, (x1 - x0, y1 - y0))?;
     chart
         .draw_series(walls.iter().map(|&p| Circle::new(p, 2, RGBColor(160, 160, 160).filled())))
         .map_err(|e| e.to_string())?;
