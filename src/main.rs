@@ -6,6 +6,7 @@ use sloshsph::run::{RunError, RunOptions, run_case};
 use sloshsph::simulation::BackendChoice;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::{Arc, Mutex};
 
 #[derive(Parser)]
 #[command(
@@ -160,6 +161,46 @@ enum Command {
     },
 }
 
+/// A rayon pool that joins its worker threads when dropped, before main returns. The GPU backend
+/// on llvmpipe GL makes EGL calls on a worker; libglvnd frees a thread's EGL state as the thread
+/// exits, and a worker still exiting while the process exits races libglvnd's own teardown: runs
+/// that had completed aborted with `double free or corruption` (upstream wgpu #4285).
+struct JoinedPool {
+    pool: Option<rayon::ThreadPool>,
+    workers: Arc<Mutex<Vec<std::thread::JoinHandle<()>>>>,
+}
+
+impl JoinedPool {
+    fn new(threads: usize) -> Result<Self, rayon::ThreadPoolBuildError> {
+        let workers = Arc::new(Mutex::new(Vec::new()));
+        let spawned = workers.clone();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .spawn_handler(move |thread| {
+                let handle = std::thread::Builder::new().spawn(move || thread.run())?;
+                spawned.lock().unwrap_or_else(|e| e.into_inner()).push(handle);
+                Ok(())
+            })
+            .build()?;
+        Ok(JoinedPool { pool: Some(pool), workers })
+    }
+
+    fn install<R: Send>(&self, f: impl FnOnce() -> R + Send) -> R {
+        self.pool.as_ref().expect("the pool lives until dropped").install(f)
+    }
+}
+
+impl Drop for JoinedPool {
+    fn drop(&mut self) {
+        // Dropping the pool tells its workers to finish; then wait until they have exited.
+        drop(self.pool.take());
+        let handles = std::mem::take(&mut *self.workers.lock().unwrap_or_else(|e| e.into_inner()));
+        for h in handles {
+            let _ = h.join();
+        }
+    }
+}
+
 /// Loads and validates a case; on error prints it (file, line, field) and gives exit status 2.
 fn load_case(path: &std::path::Path, set: &[String]) -> Result<sloshsph::case::LoadedCase, ExitCode> {
     let loaded = Case::load(path, set).map_err(|e| {
@@ -224,7 +265,7 @@ fn main() -> ExitCode {
                 BenchWhich::Both => vec![BenchBackend::Gpu, BenchBackend::Cpu],
             };
             let threads = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())).max(1);
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a thread pool");
+            let pool = JoinedPool::new(threads).expect("a thread pool");
             let opts =
                 BenchOptions { backends, factors, steps, warmup, out, adapter, workgroup, cpu_limit_s: cpu_limit };
             match pool.install(|| bench(&loaded, &opts)) {
@@ -303,7 +344,7 @@ fn main() -> ExitCode {
                 eprintln!("error: --threads must be at least 1");
                 return ExitCode::from(2);
             }
-            let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+            let pool = match JoinedPool::new(threads) {
                 Ok(p) => p,
                 Err(e) => {
                     eprintln!("error: cannot start {threads} threads: {e}");
