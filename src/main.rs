@@ -7,6 +7,7 @@ use sloshsph::run::{RunOptions, run_case};
 use sloshsph::simulation::BackendChoice;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::{Arc, Mutex};
 
 #[derive(Parser)]
 #[command(
@@ -164,6 +165,46 @@ enum Command {
     },
 }
 
+/// A rayon pool that joins its worker threads when dropped, before main returns. The GPU backend
+/// on llvmpipe GL makes EGL calls on a worker; libglvnd frees a thread's EGL state as the thread
+/// exits, and a worker still exiting while the process exits races libglvnd's own teardown: runs
+/// that had completed aborted with `double free or corruption` (upstream wgpu #4285).
+struct JoinedPool {
+    pool: Option<rayon::ThreadPool>,
+    workers: Arc<Mutex<Vec<std::thread::JoinHandle<()>>>>,
+}
+
+impl JoinedPool {
+    fn new(threads: usize) -> Result<Self, rayon::ThreadPoolBuildError> {
+        let workers = Arc::new(Mutex::new(Vec::new()));
+        let spawned = workers.clone();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .spawn_handler(move |thread| {
+                let handle = std::thread::Builder::new().spawn(move || thread.run())?;
+                spawned.lock().unwrap_or_else(|e| e.into_inner()).push(handle);
+                Ok(())
+            })
+            .build()?;
+        Ok(JoinedPool { pool: Some(pool), workers })
+    }
+
+    fn install<R: Send>(&self, f: impl FnOnce() -> R + Send) -> R {
+        self.pool.as_ref().expect("the pool lives until dropped").install(f)
+    }
+}
+
+impl Drop for JoinedPool {
+    fn drop(&mut self) {
+        // Dropping the pool tells its workers to finish; then wait until they have exited.
+        drop(self.pool.take());
+        let handles = std::mem::take(&mut *self.workers.lock().unwrap_or_else(|e| e.into_inner()));
+        for h in handles {
+            let _ = h.join();
+        }
+    }
+}
+
 /// Loads and validates a case; on error prints it (file, line, field) and gives exit status 2.
 /// Prints the case's warnings.
 fn load_case(path: &std::path::Path, set: &[String]) -> Result<sloshsph::case::LoadedCase, ExitCode> {
@@ -173,6 +214,9 @@ fn load_case(path: &std::path::Path, set: &[String]) -> Result<sloshsph::case::L
     })?;
     for w in loaded.warnings() {
         eprintln!("warning: {w}");
+    }
+    for (field, message) in loaded.case.warnings() {
+        eprintln!("warning: {}: {field}: {message}", path.display());
     }
     Ok(loaded)
 }
@@ -292,7 +336,7 @@ fn main() -> ExitCode {
                 BenchWhich::Cpu => vec![BenchBackend::Cpu],
                 BenchWhich::Both => vec![BenchBackend::Gpu, BenchBackend::Cpu],
             };
-            let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+            let pool = match JoinedPool::new(threads) {
                 Ok(p) => p,
                 Err(e) => return fail(exit::FAILED, format!("cannot start {threads} threads: {e}")),
             };
@@ -374,7 +418,7 @@ fn main() -> ExitCode {
                 Ok(t) => t,
                 Err(code) => return code,
             };
-            let pool = match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+            let pool = match JoinedPool::new(threads) {
                 Ok(p) => p,
                 Err(e) => return fail(exit::FAILED, format!("cannot start {threads} threads: {e}")),
             };

@@ -163,6 +163,8 @@ struct Run<'a> {
     wall_y: Vec<f64>,
     /// The start of the current batch, kept so that a failure can leave it as the checkpoint.
     last_good: Option<(crate::fields::StepState, crate::checkpoint::Header)>,
+    /// The step this process started from (a resumed run's rate counts only its own steps).
+    first_step: u64,
 }
 
 impl<'a> Run<'a> {
@@ -199,7 +201,22 @@ impl<'a> Run<'a> {
             .chain(&sim.wall_probes.right)
             .map(|&i| sim.initial_pos[i as usize][1] as f64)
             .collect();
-        Run { loaded, opts, sim, dir, ts, wp, history, record_hash, resolved, n_left, n_right, wall_y, last_good: None }
+        Run {
+            loaded,
+            opts,
+            sim,
+            dir,
+            ts,
+            wp,
+            history,
+            record_hash,
+            resolved,
+            n_left,
+            n_right,
+            wall_y,
+            last_good: None,
+            first_step: 0,
+        }
     }
 
     fn say(&self, s: String) {
@@ -210,6 +227,7 @@ impl<'a> Run<'a> {
 
     /// Runs from step `n` to the end and writes the summary.
     fn go(mut self, n: u64) -> Result<Summary, RunError> {
+        self.first_step = n;
         let case = &self.loaded.case;
         self.say(format!(
             "case {} ({}): {} fluid + {} wall = {} particles, h = {:.4} m, dt = {:.3e} s, {} steps, acoustic CFL c0·dt/h = {:.3} (c0 = {:.2} m/s), backend {}",
@@ -491,7 +509,9 @@ impl<'a> Run<'a> {
             steps_done: sim.step,
             t_end: sim.time_of(sim.step),
             wall_seconds: wall,
-            particle_steps_per_second: (sim.step as f64 * (sim.n_fluid + sim.n_wall) as f64) / wall.max(1e-9),
+            // Only the steps this process ran (a resumed run starts at its checkpoint's step).
+            particle_steps_per_second: ((sim.step - self.first_step) as f64 * (sim.n_fluid + sim.n_wall) as f64)
+                / wall.max(1e-9),
             status: status.into(),
             message,
             profile: sim.backend.profile(),

@@ -6,6 +6,8 @@ use std::path::Path;
 use std::process::Command;
 use std::time::{Duration, Instant};
 
+mod common;
+
 fn sloshsph() -> Command {
     Command::new(env!("CARGO_BIN_EXE_sloshsph"))
 }
@@ -26,12 +28,17 @@ fn same_outputs(a: &Path, b: &Path, files: &[&str]) {
     }
 }
 
+/// The run's arguments; `backend` is `cpu`, `gpu` or `gpu:ADAPTER`.
 fn args(backend: &str, end: &str, extra: &[&str]) -> Vec<String> {
+    let (backend, adapter) = backend.split_once(':').map_or((backend, None), |(b, a)| (b, Some(a)));
     let mut v: Vec<String> =
         ["--backend", backend, "--quiet", "--set", &format!("time.end={end}"), "--set", "time.settling=0.5"]
             .iter()
             .map(|s| s.to_string())
             .collect();
+    if let Some(a) = adapter {
+        v.extend(["--adapter".to_string(), a.to_string()]);
+    }
     v.extend(["--set".to_string(), "output.snapshot_interval=0.5".to_string()]);
     for e in extra {
         v.extend(["--set".to_string(), e.to_string()]);
@@ -162,12 +169,15 @@ fn a_chain_of_interrupts_and_resumes_is_bit_identical() {
 
 #[test]
 fn resume_from_a_periodic_checkpoint_on_the_gpu_is_bit_identical() {
+    // lavapipe where there is a Vulkan driver, else llvmpipe GL; skipped without any adapter.
+    let Some(adapter) = common::gpu::adapter() else { return };
     let dir = tempfile::tempdir().unwrap();
     let (a, b) = (dir.path().join("a"), dir.path().join("b"));
     let st = sloshsph()
         .args(["run", "cases/ono2007-sloshing.toml", "--out"])
         .arg(&a)
         .args(args("gpu", "2.6", &[]))
+        .args(["--adapter", adapter])
         .status()
         .unwrap();
     assert!(st.success());
@@ -175,6 +185,7 @@ fn resume_from_a_periodic_checkpoint_on_the_gpu_is_bit_identical() {
         .args(["run", "cases/ono2007-sloshing.toml", "--out"])
         .arg(dir.path().join("c"))
         .args(args("gpu", "2.6", &["output.checkpoint_every=700"]))
+        .args(["--adapter", adapter])
         .status()
         .unwrap();
     assert!(st.success());
@@ -183,13 +194,22 @@ fn resume_from_a_periodic_checkpoint_on_the_gpu_is_bit_identical() {
     same_outputs(&a, &dir.path().join("c"), &files);
     // … and killing it after a checkpoint and resuming rewrites the rest identically.
     let ready = |o: &Path| o.join("checkpoint.bin").exists();
-    assert_eq!(interrupt(&b, "gpu", "2.6", &["output.checkpoint_every=700"], ready, "-KILL"), None);
-    let st = sloshsph().args(["run", "--backend", "gpu", "--quiet", "--resume"]).arg(&b).status().unwrap();
+    let on_gpu = format!("gpu:{adapter}");
+    assert_eq!(interrupt(&b, &on_gpu, "2.6", &["output.checkpoint_every=700"], ready, "-KILL"), None);
+    let st = sloshsph()
+        .args(["run", "--backend", "gpu", "--adapter", adapter, "--quiet", "--resume"])
+        .arg(&b)
+        .status()
+        .unwrap();
     assert!(st.success());
     same_outputs(&a, &b, &files);
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(b.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["steps_done"], 2600);
+    // The rate counts only the 500 steps the resumed process ran (2100 → 2600).
+    let own_steps = summary["particle_steps_per_second"].as_f64().unwrap() * summary["wall_seconds"].as_f64().unwrap()
+        / summary["counts"]["total"].as_f64().unwrap();
+    assert!((own_steps - 500.0).abs() < 1.0, "{own_steps} steps in the rate");
 }
 
 #[test]
