@@ -501,14 +501,20 @@ impl Case {
 
     /// Semantic checks; returns (field, message) for the first violation.
     pub fn validate(&self) -> Result<(), (String, String)> {
-        let err = |f: &str, m: String| Err((f.to_string(), m));
-        let pos = |f: &str, v: f64, what: &str| -> Result<(), (String, String)> {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err((f.to_string(), format!("{v} is not allowed: {what} must be a positive finite number")))
-            }
-        };
+        self.check_basics()?;
+        self.check_blocks()?;
+        self.check_baffles()?;
+        self.check_size()?;
+        self.check_scheme()?;
+        self.check_time()?;
+        self.check_excitation()?;
+        self.check_single_precision()?;
+        self.check_output()?;
+        Ok(())
+    }
+
+    /// The name, the fluid and the tank: dimensions, depth, lattice spacing.
+    fn check_basics(&self) -> Result<(), (String, String)> {
         if self.name.trim().is_empty() {
             return err("name", "must not be empty".into());
         }
@@ -544,6 +550,12 @@ impl Case {
                 );
             }
         }
+        Ok(())
+    }
+
+    /// The fluid blocks: on the lattice, inside the tank.
+    fn check_blocks(&self) -> Result<(), (String, String)> {
+        let dx = self.particles.spacing;
         let on_lattice = |v: f64| {
             let n = v / dx;
             (n - n.round()).abs() <= 1e-6 * n.abs().max(1.0)
@@ -575,6 +587,16 @@ impl Case {
                 );
             }
         }
+        Ok(())
+    }
+
+    /// The baffles: on the lattice, inside the tank.
+    fn check_baffles(&self) -> Result<(), (String, String)> {
+        let dx = self.particles.spacing;
+        let on_lattice = |v: f64| {
+            let n = v / dx;
+            (n - n.round()).abs() <= 1e-6 * n.abs().max(1.0)
+        };
         for (k, b) in self.tank.baffles.iter().enumerate() {
             let f = format!("tank.baffles[{k}]");
             let span = match b.attach {
@@ -607,6 +629,12 @@ impl Case {
                 );
             }
         }
+        Ok(())
+    }
+
+    /// The particle count a case sets up stays under the caps (a small file asks for no huge allocation).
+    fn check_size(&self) -> Result<(), (String, String)> {
+        let dx = self.particles.spacing;
         let cells = (self.tank.width / dx).round() * (self.tank.height / dx).round();
         if cells > MAX_LATTICE_CELLS {
             return err(
@@ -625,6 +653,11 @@ impl Case {
                 format!("{dx} m gives up to {sites:.0} fluid and wall particles, more than the limit {MAX_PARTICLES}"),
             );
         }
+        Ok(())
+    }
+
+    /// The scheme's parameters, and enough wall layers for the kernel's support.
+    fn check_scheme(&self) -> Result<(), (String, String)> {
         let s = &self.scheme;
         if !(s.h_over_dx.is_finite() && s.h_over_dx >= 1.0 && s.h_over_dx <= 4.0) {
             return err(
@@ -673,6 +706,11 @@ impl Case {
         if !(band[0].is_finite() && band[1].is_finite() && band[0] >= 0.0 && band[0] < 1.0 && band[1] > 1.0) {
             return err("scheme.density_band", format!("{band:?} is not allowed: [min, max] with 0 ≤ min < 1 < max"));
         }
+        Ok(())
+    }
+
+    /// The time step, settling, gravity ramp and the number of steps.
+    fn check_time(&self) -> Result<(), (String, String)> {
         let t = &self.time;
         match t.dt {
             TimeStep::Fixed(dt) => pos("time.dt", dt, "the time step (s)")?,
@@ -706,6 +744,12 @@ impl Case {
                 format!("{} s at dt = {dt} s is {steps:.0} steps, more than the limit {MAX_STEPS:.0}", t.end),
             );
         }
+        Ok(())
+    }
+
+    /// The excitation: a sinusoid's amplitude and frequency, a record's file, format and start.
+    fn check_excitation(&self) -> Result<(), (String, String)> {
+        let t = &self.time;
         let e = &self.excitation;
         match e.kind {
             // Amplitude and frequency may stay in the file: `--set excitation.kind=none` then
@@ -752,7 +796,13 @@ impl Case {
                 }
             }
         }
-        self.check_single_precision()?;
+        Ok(())
+    }
+
+    /// The output intervals, smoothing, time window and wave strip.
+    fn check_output(&self) -> Result<(), (String, String)> {
+        let dx = self.particles.spacing;
+        let dt = self.dt();
         let o = &self.output;
         if o.directory.trim().is_empty() {
             return err("output.directory", "must not be empty".into());
@@ -989,7 +1039,8 @@ impl LoadedCase {
         let dt = c.dt();
         let mut rounded = |field: &str, interval: f64, steps: u64| {
             let actual = steps as f64 * dt;
-            if (actual - interval).abs() > 1e-9 * interval.abs().max(dt) {
+            // Half a per cent is below what a plot or a table shows: only a larger change is said.
+            if (actual - interval).abs() > 5e-3 * interval.abs().max(dt) {
                 w.push(format!(
                     "{}: {field} = {interval} s is not a whole number of steps of {dt:e} s: it is rounded to {steps} steps = {actual} s",
                     self.file
@@ -1117,6 +1168,20 @@ fn apply_override(table: &mut toml::Table, spec: &str) -> Result<(), (String, St
     }
     cur.insert(parts[parts.len() - 1].to_string(), parsed);
     Ok(())
+}
+
+/// A (field, message) refusal.
+fn err(f: &str, m: String) -> Result<(), (String, String)> {
+    Err((f.to_string(), m))
+}
+
+/// `v` must be a positive finite number.
+fn pos(f: &str, v: f64, what: &str) -> Result<(), (String, String)> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err((f.to_string(), format!("{v} is not allowed: {what} must be a positive finite number")))
+    }
 }
 
 #[cfg(test)]

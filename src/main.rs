@@ -73,57 +73,11 @@ enum BenchWhich {
 #[derive(Subcommand)]
 enum Command {
     /// Run a case file and write its outputs.
-    Run {
-        /// The case file (TOML); not with --resume.
-        #[arg(required_unless_present = "resume")]
-        case: Option<PathBuf>,
-        /// Continue the run in RUN_DIR from its checkpoint.bin (same backend and adapter for
-        /// bit-identical results).
-        #[arg(long, value_name = "RUN_DIR", conflicts_with_all = ["case", "out", "force"])]
-        resume: Option<PathBuf>,
-        /// Output directory (default: the case's output.directory).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        #[arg(long, value_enum, default_value = "auto")]
-        backend: Backend,
-        /// Pick the GPU adapter whose name contains NAME (see `sloshsph adapters`).
-        #[arg(long, value_name = "NAME")]
-        adapter: Option<String>,
-        /// Print per-pass GPU times from timestamp queries (GPU backend).
-        #[arg(long)]
-        profile: bool,
-        /// Workgroup size of the GPU particle passes.
-        #[arg(long, default_value_t = sloshsph::engine::gpu::DEFAULT_WORKGROUP, value_parser = clap::value_parser!(u32).range(1..=256))]
-        workgroup: u32,
-        /// Override a case field: --set time.end=3.0 (repeatable; same validation as the file).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
-        /// Worker threads for the CPU backend (default: all cores).
-        #[arg(long)]
-        threads: Option<usize>,
-        /// Replace the run files in a non-empty output directory.
-        #[arg(long)]
-        force: bool,
-        /// Print nothing but errors.
-        #[arg(long)]
-        quiet: bool,
-        /// Write the report (`sloshsph report`) at the end of the run.
-        #[arg(long)]
-        report: bool,
-    },
+    Run(RunArgs),
     /// List the adapters wgpu sees, with backend and device type.
     Adapters,
     /// Validate a case without running it and print what a run would do.
-    Check {
-        case: PathBuf,
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
-        /// Also open a GPU adapter (optionally by name) and check its limits.
-        #[arg(long)]
-        gpu: bool,
-        #[arg(long, value_name = "NAME")]
-        adapter: Option<String>,
-    },
+    Check(CheckArgs),
     /// Studies: `study spacing CASE --factors 1,2,4`.
     Study {
         #[command(subcommand)]
@@ -135,34 +89,89 @@ enum Command {
     /// `sweep run-one`, `sweep status`, `sweep collect` (docs/sweeps.md).
     Sweep(sloshsph::sweep::cli::SweepArgs),
     /// Particle-steps per second of each backend on the paper's tank refined by factors k.
-    Bench {
-        /// The case to refine.
-        #[arg(long, default_value = "cases/ono2007-sloshing.toml")]
-        case: PathBuf,
-        #[arg(long, value_enum, default_value = "both")]
-        backend: BenchWhich,
-        /// Refinement factors: spacing dx/k, h scaled, dt/k.
-        #[arg(long, value_delimiter = ',', default_value = "1,2,4,8,16,32")]
-        factors: Vec<u32>,
-        /// Timed steps per size (after the warm-up).
-        #[arg(long, default_value_t = 200)]
-        steps: u64,
-        #[arg(long, default_value_t = 20)]
-        warmup: u64,
-        /// CSV of results; the plot is written beside it as .svg.
-        #[arg(long, default_value = "bench.csv")]
-        out: PathBuf,
-        #[arg(long, value_name = "NAME")]
-        adapter: Option<String>,
-        #[arg(long, default_value_t = sloshsph::engine::gpu::DEFAULT_WORKGROUP, value_parser = clap::value_parser!(u32).range(1..=256))]
-        workgroup: u32,
-        /// Worker threads for the CPU backend (default: all cores).
-        #[arg(long)]
-        threads: Option<usize>,
-        /// Skip CPU sizes estimated to take longer than this, s.
-        #[arg(long, default_value_t = 60.0)]
-        cpu_limit: f64,
-    },
+    Bench(BenchArgs),
+}
+
+#[derive(clap::Args)]
+struct RunArgs {
+    /// The case file (TOML); not with --resume.
+    #[arg(required_unless_present = "resume")]
+    case: Option<PathBuf>,
+    /// Continue the run in RUN_DIR from its checkpoint.bin (same backend and adapter for
+    /// bit-identical results).
+    #[arg(long, value_name = "RUN_DIR", conflicts_with_all = ["case", "out", "force"])]
+    resume: Option<PathBuf>,
+    /// Output directory (default: the case's output.directory).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    #[arg(long, value_enum, default_value = "auto")]
+    backend: Backend,
+    /// Pick the GPU adapter whose name contains NAME (see `sloshsph adapters`).
+    #[arg(long, value_name = "NAME")]
+    adapter: Option<String>,
+    /// Print per-pass GPU times from timestamp queries (GPU backend).
+    #[arg(long)]
+    profile: bool,
+    /// Workgroup size of the GPU particle passes.
+    #[arg(long, default_value_t = sloshsph::engine::gpu::DEFAULT_WORKGROUP, value_parser = clap::value_parser!(u32).range(1..=256))]
+    workgroup: u32,
+    /// Override a case field: --set time.end=3.0 (repeatable; same validation as the file).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// Worker threads for the CPU backend (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Replace the run files in a non-empty output directory.
+    #[arg(long)]
+    force: bool,
+    /// Print nothing but errors.
+    #[arg(long)]
+    quiet: bool,
+    /// Write the report (`sloshsph report`) at the end of the run.
+    #[arg(long)]
+    report: bool,
+}
+
+#[derive(clap::Args)]
+struct CheckArgs {
+    case: PathBuf,
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// Also open a GPU adapter (optionally by name) and check its limits.
+    #[arg(long)]
+    gpu: bool,
+    #[arg(long, value_name = "NAME")]
+    adapter: Option<String>,
+}
+
+#[derive(clap::Args)]
+struct BenchArgs {
+    /// The case to refine.
+    #[arg(long, default_value = "cases/ono2007-sloshing.toml")]
+    case: PathBuf,
+    #[arg(long, value_enum, default_value = "both")]
+    backend: BenchWhich,
+    /// Refinement factors: spacing dx/k, h scaled, dt/k.
+    #[arg(long, value_delimiter = ',', default_value = "1,2,4,8,16,32")]
+    factors: Vec<u32>,
+    /// Timed steps per size (after the warm-up).
+    #[arg(long, default_value_t = 200)]
+    steps: u64,
+    #[arg(long, default_value_t = 20)]
+    warmup: u64,
+    /// CSV of results; the plot is written beside it as .svg.
+    #[arg(long, default_value = "bench.csv")]
+    out: PathBuf,
+    #[arg(long, value_name = "NAME")]
+    adapter: Option<String>,
+    #[arg(long, default_value_t = sloshsph::engine::gpu::DEFAULT_WORKGROUP, value_parser = clap::value_parser!(u32).range(1..=256))]
+    workgroup: u32,
+    /// Worker threads for the CPU backend (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Skip CPU sizes estimated to take longer than this, s.
+    #[arg(long, default_value_t = 60.0)]
+    cpu_limit: f64,
 }
 
 /// A rayon pool that joins its worker threads when dropped, before main returns. The GPU backend
@@ -284,20 +293,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Sweep(args) => sloshsph::sweep::cli::main(args),
-        Command::Check { case, set, gpu, adapter } => {
-            let loaded = match load_case(&case, &set) {
-                Ok(l) => l,
-                Err(code) => return code,
-            };
-            let gpu_adapter = (gpu || adapter.is_some()).then_some(adapter.as_deref());
-            match sloshsph::check::check(&loaded.case, gpu_adapter) {
-                Ok(text) => {
-                    print!("{text}");
-                    ExitCode::SUCCESS
-                }
-                Err(e) => fail(exit::BAD_INPUT, e),
-            }
-        }
+        Command::Check(args) => cmd_check(args),
         Command::Adapters => {
             let list = sloshsph::engine::gpu::context::describe_adapters();
             if list.is_empty() {
@@ -308,84 +304,8 @@ fn main() -> ExitCode {
             }
             ExitCode::SUCCESS
         }
-        Command::Bench { case, backend, factors, steps, warmup, out, adapter, workgroup, threads, cpu_limit } => {
-            use sloshsph::bench::{BenchBackend, BenchOptions, bench, table};
-            let loaded = match load_case(&case, &[]) {
-                Ok(l) => l,
-                Err(code) => return code,
-            };
-            if factors.is_empty() || factors.contains(&0) || steps == 0 {
-                return fail(exit::BAD_INPUT, "--factors must be positive integers and --steps at least 1");
-            }
-            if out.exists() || out.with_extension("svg").exists() {
-                return fail(
-                    exit::BAD_INPUT,
-                    format!(
-                        "{} or {} exists: bench does not overwrite; remove it or choose another --out",
-                        out.display(),
-                        out.with_extension("svg").display()
-                    ),
-                );
-            }
-            let threads = match thread_count(threads) {
-                Ok(t) => t,
-                Err(code) => return code,
-            };
-            let backends = match backend {
-                BenchWhich::Gpu => vec![BenchBackend::Gpu],
-                BenchWhich::Cpu => vec![BenchBackend::Cpu],
-                BenchWhich::Both => vec![BenchBackend::Gpu, BenchBackend::Cpu],
-            };
-            let pool = match JoinedPool::new(threads) {
-                Ok(p) => p,
-                Err(e) => return fail(exit::FAILED, format!("cannot start {threads} threads: {e}")),
-            };
-            let opts =
-                BenchOptions { backends, factors, steps, warmup, out, adapter, workgroup, cpu_limit_s: cpu_limit };
-            match pool.install(|| bench(&loaded, &opts)) {
-                Ok(rows) => {
-                    print!("{}", table(&rows));
-                    println!("wrote {} and {}", opts.out.display(), opts.out.with_extension("svg").display());
-                    ExitCode::SUCCESS
-                }
-                Err(e) if e.contains("adapter") => {
-                    fail(exit::BACKEND, format!("{e}. The CPU backend runs everywhere: --backend cpu"))
-                }
-                Err(e) => fail(exit::FAILED, e),
-            }
-        }
-        Command::Study { study: Study::Spacing { case, factors, out, backend, set, force, quiet } } => {
-            let loaded = match load_case(&case, &set) {
-                Ok(l) => l,
-                Err(code) => return code,
-            };
-            if factors.is_empty() || factors.contains(&0) {
-                return fail(exit::BAD_INPUT, "--factors must be positive integers, e.g. 1,2,4");
-            }
-            // Input errors (a refined case that is not valid) before anything runs.
-            for &k in &factors {
-                if let Err(e) = sloshsph::study::refine(&loaded.case, k) {
-                    return fail(exit::BAD_INPUT, e);
-                }
-            }
-            let backend = match backend {
-                Backend::Auto => BackendChoice::Auto { adapter: None },
-                Backend::Gpu => BackendChoice::Gpu {
-                    adapter: None,
-                    profile: false,
-                    workgroup: sloshsph::engine::gpu::DEFAULT_WORKGROUP,
-                },
-                Backend::Cpu => BackendChoice::Cpu,
-            };
-            let out = out.unwrap_or_else(|| PathBuf::from(format!("{}-spacing", loaded.case.output.directory)));
-            match sloshsph::study::spacing(&loaded, &factors, &out, &backend, force, quiet) {
-                Ok(p) => {
-                    println!("wrote {}", p.display());
-                    ExitCode::SUCCESS
-                }
-                Err(e) => fail(exit::FAILED, e),
-            }
-        }
+        Command::Bench(args) => cmd_bench(args),
+        Command::Study { study } => cmd_study(study),
         Command::Report { run_dir } => match report_in(&run_dir) {
             Ok(p) => {
                 println!("wrote {}", p.display());
@@ -393,63 +313,153 @@ fn main() -> ExitCode {
             }
             Err((code, e)) => fail(code, e),
         },
-        Command::Run {
-            case,
-            resume,
-            out,
-            backend,
-            adapter,
-            profile,
-            workgroup,
-            set,
-            threads,
-            force,
-            quiet,
-            report,
-        } => {
-            let loaded = match &case {
-                Some(c) => match load_case(c, &set) {
-                    Ok(l) => Some(l),
-                    Err(code) => return code,
-                },
-                None => None,
-            };
-            let threads = match thread_count(threads) {
-                Ok(t) => t,
-                Err(code) => return code,
-            };
-            let pool = match JoinedPool::new(threads) {
-                Ok(p) => p,
-                Err(e) => return fail(exit::FAILED, format!("cannot start {threads} threads: {e}")),
-            };
-            let out_dir = match (&resume, &loaded) {
-                (Some(dir), _) => dir.clone(),
-                (None, Some(l)) => out.unwrap_or_else(|| PathBuf::from(&l.case.output.directory)),
-                (None, None) => unreachable!("clap requires a case or --resume"),
-            };
-            let backend = backend.choice(adapter, profile, workgroup);
-            let opts = RunOptions { out_dir, force, quiet, threads, backend };
-            install_signal_handler();
-            let result = pool.install(|| match &loaded {
-                Some(l) => run_case(l, &opts),
-                None => sloshsph::run::resume_run(&opts, &set),
-            });
-            match result {
-                Ok(s) if s.status == "completed" => {
-                    if report {
-                        match report_in(&opts.out_dir) {
-                            Ok(p) => eprintln!("report: {}", p.display()),
-                            Err((code, e)) => {
-                                return fail(code, format!("the run completed but its report failed: {e}"));
-                            }
-                        }
+        Command::Run(args) => cmd_run(args),
+    }
+}
+
+/// `sloshsph run`: a case from start to end, or `--resume RUN_DIR`.
+fn cmd_run(
+    RunArgs { case, resume, out, backend, adapter, profile, workgroup, set, threads, force, quiet, report }: RunArgs,
+) -> ExitCode {
+    let loaded = match &case {
+        Some(c) => match load_case(c, &set) {
+            Ok(l) => Some(l),
+            Err(code) => return code,
+        },
+        None => None,
+    };
+    let threads = match thread_count(threads) {
+        Ok(t) => t,
+        Err(code) => return code,
+    };
+    let pool = match JoinedPool::new(threads) {
+        Ok(p) => p,
+        Err(e) => return fail(exit::FAILED, format!("cannot start {threads} threads: {e}")),
+    };
+    let out_dir = match (&resume, &loaded) {
+        (Some(dir), _) => dir.clone(),
+        (None, Some(l)) => out.unwrap_or_else(|| PathBuf::from(&l.case.output.directory)),
+        (None, None) => unreachable!("clap requires a case or --resume"),
+    };
+    let backend = backend.choice(adapter, profile, workgroup);
+    let opts = RunOptions { out_dir, force, quiet, threads, backend };
+    install_signal_handler();
+    let result = pool.install(|| match &loaded {
+        Some(l) => run_case(l, &opts),
+        None => sloshsph::run::resume_run(&opts, &set),
+    });
+    match result {
+        Ok(s) if s.status == "completed" => {
+            if report {
+                match report_in(&opts.out_dir) {
+                    Ok(p) => eprintln!("report: {}", p.display()),
+                    Err((code, e)) => {
+                        return fail(code, format!("the run completed but its report failed: {e}"));
                     }
-                    ExitCode::SUCCESS
                 }
-                Ok(s) if s.status == "interrupted" => ExitCode::from(exit::INTERRUPTED),
-                Ok(s) => fail(exit::FAILED, s.message.unwrap_or_default()),
-                Err(e) => fail(e.exit_code(), e),
             }
+            ExitCode::SUCCESS
         }
+        Ok(s) if s.status == "interrupted" => ExitCode::from(exit::INTERRUPTED),
+        Ok(s) => fail(exit::FAILED, s.message.unwrap_or_default()),
+        Err(e) => fail(e.exit_code(), e),
+    }
+}
+
+/// `sloshsph check CASE`.
+fn cmd_check(CheckArgs { case, set, gpu, adapter }: CheckArgs) -> ExitCode {
+    let loaded = match load_case(&case, &set) {
+        Ok(l) => l,
+        Err(code) => return code,
+    };
+    let gpu_adapter = (gpu || adapter.is_some()).then_some(adapter.as_deref());
+    match sloshsph::check::check(&loaded.case, gpu_adapter) {
+        Ok(text) => {
+            print!("{text}");
+            ExitCode::SUCCESS
+        }
+        Err(e) => fail(exit::BAD_INPUT, e),
+    }
+}
+
+/// `sloshsph bench`.
+fn cmd_bench(
+    BenchArgs { case, backend, factors, steps, warmup, out, adapter, workgroup, threads, cpu_limit }: BenchArgs,
+) -> ExitCode {
+    use sloshsph::bench::{BenchBackend, BenchOptions, bench, table};
+    let loaded = match load_case(&case, &[]) {
+        Ok(l) => l,
+        Err(code) => return code,
+    };
+    if factors.is_empty() || factors.contains(&0) || steps == 0 {
+        return fail(exit::BAD_INPUT, "--factors must be positive integers and --steps at least 1");
+    }
+    if out.exists() || out.with_extension("svg").exists() {
+        return fail(
+            exit::BAD_INPUT,
+            format!(
+                "{} or {} exists: bench does not overwrite; remove it or choose another --out",
+                out.display(),
+                out.with_extension("svg").display()
+            ),
+        );
+    }
+    let threads = match thread_count(threads) {
+        Ok(t) => t,
+        Err(code) => return code,
+    };
+    let backends = match backend {
+        BenchWhich::Gpu => vec![BenchBackend::Gpu],
+        BenchWhich::Cpu => vec![BenchBackend::Cpu],
+        BenchWhich::Both => vec![BenchBackend::Gpu, BenchBackend::Cpu],
+    };
+    let pool = match JoinedPool::new(threads) {
+        Ok(p) => p,
+        Err(e) => return fail(exit::FAILED, format!("cannot start {threads} threads: {e}")),
+    };
+    let opts = BenchOptions { backends, factors, steps, warmup, out, adapter, workgroup, cpu_limit_s: cpu_limit };
+    match pool.install(|| bench(&loaded, &opts)) {
+        Ok(rows) => {
+            print!("{}", table(&rows));
+            println!("wrote {} and {}", opts.out.display(), opts.out.with_extension("svg").display());
+            ExitCode::SUCCESS
+        }
+        Err(e) if e.contains("adapter") => {
+            fail(exit::BACKEND, format!("{e}. The CPU backend runs everywhere: --backend cpu"))
+        }
+        Err(e) => fail(exit::FAILED, e),
+    }
+}
+
+/// `sloshsph study spacing CASE`.
+fn cmd_study(study: Study) -> ExitCode {
+    let Study::Spacing { case, factors, out, backend, set, force, quiet } = study;
+    let loaded = match load_case(&case, &set) {
+        Ok(l) => l,
+        Err(code) => return code,
+    };
+    if factors.is_empty() || factors.contains(&0) {
+        return fail(exit::BAD_INPUT, "--factors must be positive integers, e.g. 1,2,4");
+    }
+    // Input errors (a refined case that is not valid) before anything runs.
+    for &k in &factors {
+        if let Err(e) = sloshsph::study::refine(&loaded.case, k) {
+            return fail(exit::BAD_INPUT, e);
+        }
+    }
+    let backend = match backend {
+        Backend::Auto => BackendChoice::Auto { adapter: None },
+        Backend::Gpu => {
+            BackendChoice::Gpu { adapter: None, profile: false, workgroup: sloshsph::engine::gpu::DEFAULT_WORKGROUP }
+        }
+        Backend::Cpu => BackendChoice::Cpu,
+    };
+    let out = out.unwrap_or_else(|| PathBuf::from(format!("{}-spacing", loaded.case.output.directory)));
+    match sloshsph::study::spacing(&loaded, &factors, &out, &backend, force, quiet) {
+        Ok(p) => {
+            println!("wrote {}", p.display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => fail(exit::FAILED, e),
     }
 }
