@@ -67,27 +67,10 @@ pub fn check(case: &Case, gpu_adapter: Option<Option<&str>>) -> Result<String, S
         ));
     }
     let n = setup.pos.len();
-    let dt = case.dt();
-    let steps = case.steps();
-    // The largest body force over the run, sampled at the steps (every step up to 10⁶ samples).
-    let stride = (steps / 1_000_000).max(1);
-    let mut fmax = 0.0f64;
-    let mut k = 0;
-    while k <= steps {
-        let t = k as f64 * dt;
-        fmax = fmax.max((forcing.a_x(t).powi(2) + case.gravity.powi(2)).sqrt());
-        k += stride;
-    }
+    let (dt, steps) = (case.dt(), case.steps());
+    let fmax = max_body_force(case, &forcing);
     let lim = step_limits(case, fmax);
-    let sizes = crate::fields::Sizes {
-        particles: n as u64,
-        cells: setup.grid.n_cells() as u64,
-        watched: setup.probes.all().len() as u64,
-        columns: (case.tank.width / (case.output.wave_strip as f64 * case.particles.spacing)).ceil() as u64,
-        batch: GPU_BATCH as u64,
-        reduce: crate::passes::probes::REDUCE as u64,
-        faults: gpu::FAULTS,
-    };
+    let sizes = gpu_sizes(case, &setup);
     let gpu_bytes = gpu::memory_bytes(&crate::schemes::ono2007::SCHEME, &sizes);
     let mut s = String::new();
     let _ = writeln!(s, "case {}: valid", case.name);
@@ -114,25 +97,7 @@ pub fn check(case: &Case, gpu_adapter: Option<Option<&str>>) -> Result<String, S
     for w in stability_warnings(case) {
         let _ = writeln!(s, "warning: {w}");
     }
-    let _ = writeln!(
-        s,
-        "excitation: {}",
-        match (&case.excitation.kind, &forcing) {
-            (ExcitationKind::Record, crate::excitation::Forcing::Record { record, scale, start }) => format!(
-                "record {} ({} samples, {:.2} s), scale {scale}, from t = {start} s",
-                case.excitation.file.as_deref().unwrap_or(""),
-                record.t.len(),
-                record.duration()
-            ),
-            (ExcitationKind::Sinusoid, _) => format!(
-                "sinusoid A = {} m, ω = {} rad/s from t = {} s",
-                case.excitation.amplitude.unwrap_or(0.0),
-                case.excitation.omega.unwrap_or(0.0),
-                case.time.settling
-            ),
-            _ => "none".to_string(),
-        }
-    );
+    let _ = writeln!(s, "excitation: {}", excitation_line(case, &forcing));
     let cpu_bytes = n as u64 * (2 * 8 * 3 + 4 * 6 + 16 + 8 + 4 + 8 + 21 * 12) + sizes.cells * 16;
     let _ = writeln!(
         s,
@@ -143,15 +108,62 @@ pub fn check(case: &Case, gpu_adapter: Option<Option<&str>>) -> Result<String, S
     );
     let _ = writeln!(s, "grid: {} × {} cells of {:.5} m", setup.grid.nx, setup.grid.ny, setup.grid.cell);
     if let Some(adapter) = gpu_adapter {
-        let max_binding = 16 * (n as u64).max(GPU_BATCH as u64 * (sizes.watched + sizes.columns));
-        match gpu::context::open(adapter, false, max_binding, false) {
-            Ok(ctx) => {
-                let _ = writeln!(s, "GPU: {} ({:?}): the limits the passes need hold", ctx.info.name, ctx.info.backend);
-            }
-            Err(e) => {
-                let _ = writeln!(s, "GPU: {e}");
-            }
-        }
+        let _ = writeln!(s, "GPU: {}", gpu_line(adapter, &sizes));
     }
     Ok(s)
+}
+
+/// The largest body force over the run, sampled at the steps (every step up to 10⁶ samples).
+fn max_body_force(case: &Case, forcing: &Forcing) -> f64 {
+    let (dt, steps) = (case.dt(), case.steps());
+    let stride = (steps / 1_000_000).max(1);
+    let mut fmax = 0.0f64;
+    let mut k = 0;
+    while k <= steps {
+        let t = k as f64 * dt;
+        fmax = fmax.max((forcing.a_x(t).powi(2) + case.gravity.powi(2)).sqrt());
+        k += stride;
+    }
+    fmax
+}
+
+/// The sizes of the run's GPU buffers.
+fn gpu_sizes(case: &Case, setup: &Setup) -> crate::fields::Sizes {
+    crate::fields::Sizes {
+        particles: setup.pos.len() as u64,
+        cells: setup.grid.n_cells() as u64,
+        watched: setup.probes.all().len() as u64,
+        columns: (case.tank.width / (case.output.wave_strip as f64 * case.particles.spacing)).ceil() as u64,
+        batch: GPU_BATCH as u64,
+        reduce: crate::passes::probes::REDUCE as u64,
+        faults: gpu::FAULTS,
+    }
+}
+
+/// What shakes the tank, in a line.
+fn excitation_line(case: &Case, forcing: &Forcing) -> String {
+    match (&case.excitation.kind, forcing) {
+        (ExcitationKind::Record, Forcing::Record { record, scale, start }) => format!(
+            "record {} ({} samples, {:.2} s), scale {scale}, from t = {start} s",
+            case.excitation.file.as_deref().unwrap_or(""),
+            record.t.len(),
+            record.duration()
+        ),
+        (ExcitationKind::Sinusoid, _) => format!(
+            "sinusoid A = {} m, ω = {} rad/s from t = {} s",
+            case.excitation.amplitude.unwrap_or(0.0),
+            case.excitation.omega.unwrap_or(0.0),
+            case.time.settling
+        ),
+        _ => "none".to_string(),
+    }
+}
+
+/// Whether the adapter opens with the limits the passes need.
+fn gpu_line(adapter: Option<&str>, sizes: &crate::fields::Sizes) -> String {
+    let max_binding = 16 * sizes.particles.max(GPU_BATCH as u64 * (sizes.watched + sizes.columns));
+    match gpu::context::open(adapter, false, max_binding, false) {
+        Ok(ctx) => format!("{} ({:?}): the limits the passes need hold", ctx.info.name, ctx.info.backend),
+        Err(e) => e,
+    }
 }

@@ -64,44 +64,70 @@ pub fn spacing(
         if s.status != "completed" {
             return Err(format!("dx/{k}: {}", s.message.unwrap_or_default()));
         }
-        runs.push((k, case, s.counts.total, s.wall_seconds, read_rows(&dir)?));
+        runs.push(Refined { k, case, particles: s.counts.total, wall: s.wall_seconds, rows: read_rows(&dir)? });
     }
-    let finest = runs.iter().max_by_key(|r| r.0).expect("at least one factor");
-    let (kf, _, _, _, fine_rows) = (finest.0, &finest.1, finest.2, finest.3, &finest.4);
+    let mut md = table(base, &runs);
+    plots(out, base.case.time.settling, &runs, &mut md)?;
+    let path = out.join("spacing.md");
+    std::fs::write(&path, md).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    Ok(path)
+}
+
+/// One run of the study: the factor, its case, particles, wall time and its rows.
+struct Refined {
+    k: u32,
+    case: Case,
+    particles: usize,
+    wall: f64,
+    rows: Vec<TimeseriesRow>,
+}
+
+/// The table of differences against the finest run, over the shaking.
+fn table(base: &LoadedCase, runs: &[Refined]) -> String {
+    let fine = runs.iter().max_by_key(|r| r.k).expect("at least one factor");
     let ts = base.case.time.settling;
     let mut md = String::new();
     let _ = writeln!(md, "# Spacing study: {}\n", base.case.name);
     let _ = writeln!(
         md,
-        "Differences against the finest run (dx/{kf}) over the shaking (t ≥ {ts} s), on the common output times.\n"
+        "Differences against the finest run (dx/{}) over the shaking (t ≥ {ts} s), on the common output times.\n",
+        fine.k
     );
     let _ = writeln!(
         md,
         "| k | dx (m) | particles | wall time (s) | RMS Δη_left (m) | RMS Δforce_left (N/m) | RMS Δforce_right (N/m) | peak \\|η_left\\| (m) |\n|---|---|---|---|---|---|---|---|"
     );
-    for (k, case, n, wall, rows) in &runs {
+    for r in runs {
         let (mut se, mut sl, mut sr, mut c) = (0.0, 0.0, 0.0, 0.0);
-        for r in rows.iter().filter(|r| r.t >= ts) {
-            if let Some(f) = fine_rows.iter().find(|f| (f.t - r.t).abs() < 1e-9) {
-                se += (r.eta_left - f.eta_left).powi(2);
-                sl += (r.force_left - f.force_left).powi(2);
-                sr += (r.force_right - f.force_right).powi(2);
+        for row in r.rows.iter().filter(|row| row.t >= ts) {
+            if let Some(f) = fine.rows.iter().find(|f| (f.t - row.t).abs() < 1e-9) {
+                se += (row.eta_left - f.eta_left).powi(2);
+                sl += (row.force_left - f.force_left).powi(2);
+                sr += (row.force_right - f.force_right).powi(2);
                 c += 1.0;
             }
         }
         let rms = |s: f64| if c > 0.0 { (s / c).sqrt() } else { f64::NAN };
-        let peak = rows.iter().filter(|r| r.t >= ts).fold(0.0f64, |m, r| m.max(r.eta_left.abs()));
+        let peak = r.rows.iter().filter(|row| row.t >= ts).fold(0.0f64, |m, row| m.max(row.eta_left.abs()));
         let _ = writeln!(
             md,
-            "| {k} | {} | {n} | {wall:.1} | {:.4} | {:.1} | {:.1} | {peak:.4} |",
-            case.particles.spacing,
+            "| {} | {} | {} | {:.1} | {:.4} | {:.1} | {:.1} | {peak:.4} |",
+            r.k,
+            r.case.particles.spacing,
+            r.particles,
+            r.wall,
             rms(se),
             rms(sl),
             rms(sr)
         );
     }
+    md
+}
+
+/// The overlays of wave height and wall loads at every spacing, linked from `md`.
+fn plots(out: &Path, ts: f64, runs: &[Refined], md: &mut String) -> Result<(), String> {
     let series = |f: &dyn Fn(&TimeseriesRow) -> f64| -> Vec<(u32, Vec<(f64, f64)>)> {
-        runs.iter().map(|(k, _, _, _, rows)| (*k, rows.iter().map(|r| (r.t, f(r))).collect())).collect()
+        runs.iter().map(|r| (r.k, r.rows.iter().map(|row| (row.t, f(row))).collect())).collect()
     };
     for (file, title, unit, data) in [
         ("spacing_eta_left.png", "wave height at the left wall", "wave height η (m)", series(&|r| r.eta_left)),
@@ -126,7 +152,5 @@ pub fn spacing(
         plot::lines(&fig, &lines, 0.5 * ts)?;
         let _ = writeln!(md, "\n![{file}]({file})");
     }
-    let path = out.join("spacing.md");
-    std::fs::write(&path, md).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-    Ok(path)
+    Ok(())
 }

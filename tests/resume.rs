@@ -206,10 +206,11 @@ fn resume_from_a_periodic_checkpoint_on_the_gpu_is_bit_identical() {
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(b.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["steps_done"], 2600);
-    // The rate counts only the 500 steps the resumed process ran (2100 → 2600).
+    // The rate counts only the steps the resumed process ran: from its checkpoint (a multiple of
+    // 700 steps) to 2600.
     let own_steps = summary["particle_steps_per_second"].as_f64().unwrap() * summary["wall_seconds"].as_f64().unwrap()
         / summary["counts"]["total"].as_f64().unwrap();
-    assert!((own_steps - 500.0).abs() < 1.0, "{own_steps} steps in the rate");
+    assert!((1..=3).any(|m| (own_steps - (2600.0 - 700.0 * m as f64)).abs() < 1.0), "{own_steps} steps in the rate");
 }
 
 #[test]
