@@ -127,12 +127,12 @@ impl CpuEngine {
             match *op {
                 Op::Clear(f) => clear(self.arrays.array_mut(f)),
                 Op::Dispatch(pass) | Op::Gather { pass, .. } => {
-                    let field = if let Op::Gather { field, .. } = *op { Some(field) } else { None };
+                    let fields = if let Op::Gather { fields, .. } = *op { fields } else { &[] };
                     let mut args = TwinArgs {
                         params: &self.params,
                         step,
                         arrays: &mut self.arrays,
-                        field,
+                        fields,
                         lists: (self.mode == CpuMode::Listed).then_some(&mut self.lists),
                         probes,
                     };

@@ -1,7 +1,7 @@
-//! Twin of `gather.wgsl` and `gather_id.wgsl`: gather one carried field into cell order, so that
-//! each neighbour row is a contiguous range of every array. A scheme gathers each of its carried
-//! fields once a step (`Op::Gather`): one small dispatch per field, so the number of carried
-//! fields is not bounded by the storage buffers a pass may bind.
+//! Twin of `gather.wgsl`, `gather3.wgsl` and `gather_id.wgsl`: gather carried fields into cell
+//! order, so that each neighbour row is a contiguous range of every array. A scheme gathers each
+//! of its carried fields once a step (`Op::Gather`), one, three or the ids at a time, so the
+//! number of carried fields is not bounded by the storage buffers a pass may bind.
 
 use super::{Domain, GpuForm, PassDef, TwinArgs, entry, read, write};
 use crate::dim::Vector;
@@ -19,6 +19,19 @@ pub const GATHER_VECTOR: PassDef = PassDef {
     defines: "alias Elem = Vector;\n",
     bindings: BINDINGS,
     entries: ENTRIES,
+    form: GpuForm::Particle,
+    twin: twin::<Vector>,
+};
+
+/// The gather of three vector fields in one dispatch (positions and both velocities): one
+/// dispatch instead of three, which matters where dispatches are dear (small runs, software
+/// adapters).
+pub const GATHER_VECTOR3: PassDef = PassDef {
+    name: "gather_vector3",
+    wgsl: include_str!("gather3.wgsl"),
+    defines: "alias Elem = Vector;\n",
+    bindings: &[read("sorted"), read("src"), write("dst"), read("src1"), write("dst1"), read("src2"), write("dst2")],
+    entries: &[entry("gather3", Domain::Particles)],
     form: GpuForm::Particle,
     twin: twin::<Vector>,
 };
@@ -57,12 +70,13 @@ pub const GATHER_ID: PassDef = PassDef {
 };
 
 fn twin<T: ElemType>(a: &mut TwinArgs) -> Result<(), Fault> {
-    let f = a.field.expect("a gather op names its field");
-    let src = a.arrays.take::<T>(f);
-    let mut dst = a.arrays.take_spare::<T>(f);
-    gather(a.arrays.get("sorted"), &src, &mut dst);
-    a.arrays.put(f, dst);
-    a.arrays.put_spare(f, src);
+    for f in a.fields {
+        let src = a.arrays.take::<T>(f);
+        let mut dst = a.arrays.take_spare::<T>(f);
+        gather(a.arrays.get("sorted"), &src, &mut dst);
+        a.arrays.put(f, dst);
+        a.arrays.put_spare(f, src);
+    }
     Ok(())
 }
 

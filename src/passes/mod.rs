@@ -92,8 +92,8 @@ pub struct TwinArgs<'a> {
     pub params: &'a SimParams,
     pub step: StepUniform,
     pub arrays: &'a mut Arrays,
-    /// The field of a gather op.
-    pub field: Option<&'static str>,
+    /// The fields of a gather op (empty for a dispatch).
+    pub fields: &'static [&'static str],
     /// The neighbour lists of the CPU's fast path (None: every pass walks the grid, as the
     /// shaders do). `density` records them, the later passes of the step replay them.
     pub lists: Option<&'a mut NeighbourLists>,
@@ -139,6 +139,7 @@ pub const ALL: &[&PassDef] = &[
     &grid_scatter::PASS,
     &cell_sort::PASS,
     &gather::GATHER_VECTOR,
+    &gather::GATHER_VECTOR3,
     &gather::GATHER_U32,
     &gather::GATHER_F32,
     &gather::GATHER_ID,

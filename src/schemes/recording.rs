@@ -17,9 +17,10 @@ pub enum Op {
     Clear(&'static str),
     /// Run every entry point of a pass, each binding bound to the field of its name.
     Dispatch(&'static PassDef),
-    /// Run a gather pass for one carried field: `src` is the field, `dst` its other buffer, which
-    /// then becomes the field.
-    Gather { pass: &'static PassDef, field: &'static str },
+    /// Run a gather pass for carried fields of one type: bindings `src`/`dst` are the first
+    /// field and its other buffer, `src1`/`dst1` the second, …; each other buffer then becomes
+    /// its field.
+    Gather { pass: &'static PassDef, fields: &'static [&'static str] },
 }
 
 impl Op {
@@ -28,7 +29,7 @@ impl Op {
         match self {
             Op::Clear(f) => format!("clear({f})"),
             Op::Dispatch(p) => p.name.to_string(),
-            Op::Gather { pass, field } => format!("{}({field})", pass.name),
+            Op::Gather { pass, fields } => format!("{}({})", pass.name, fields.join(",")),
         }
     }
 
@@ -39,10 +40,10 @@ impl Op {
         }
     }
 
-    /// The field a binding of this op is bound to (a gather's `src` and `dst` are its field).
+    /// The field a binding of this op is bound to (a gather's `srcK` and `dstK` are its field K).
     pub fn field_of(&self, binding: &'static str) -> &'static str {
-        match *self {
-            Op::Gather { field, .. } if binding == "src" || binding == "dst" => field,
+        match (*self, gather_slot(binding)) {
+            (Op::Gather { fields, .. }, Some(k)) => fields[k],
             _ => binding,
         }
     }
@@ -57,6 +58,12 @@ impl Op {
             }
         }
     }
+}
+
+/// The field slot of a gather binding: `src`/`dst` → 0, `src1`/`dst1` → 1, …
+pub fn gather_slot(binding: &str) -> Option<usize> {
+    let rest = binding.strip_prefix("src").or_else(|| binding.strip_prefix("dst"))?;
+    if rest.is_empty() { Some(0) } else { rest.parse().ok() }
 }
 
 /// A scheme's step.
@@ -100,14 +107,20 @@ impl Recording {
                     return Err(format!("{}: binds {n:?}, which the scheme does not declare", op.label()));
                 }
             }
-            if let Op::Gather { field, .. } = op
-                && !fields[index_of(fields, field)].carried()
+            if let Op::Gather { fields: gathered, .. } = op
+                && let Some(f) = gathered.iter().find(|f| !fields[index_of(fields, f)].carried())
             {
-                return Err(format!("{}: {field} is not a carried field", op.label()));
+                return Err(format!("{}: {f} is not a carried field", op.label()));
             }
         }
         for d in fields.iter().filter(|d| d.carried()) {
-            let n = self.compute.iter().filter(|op| matches!(op, Op::Gather { field, .. } if *field == d.name)).count();
+            let n = self
+                .compute
+                .iter()
+                .map(|op| {
+                    if let Op::Gather { fields, .. } = op { fields.iter().filter(|f| **f == d.name).count() } else { 0 }
+                })
+                .sum::<usize>();
             if n != 1 {
                 return Err(format!("the carried field {} is gathered {n} times a step (must be once)", d.name));
             }

@@ -176,9 +176,28 @@ impl GpuEngine {
         format!("{} ({:?}, {:?})", self.ctx.info.name, self.ctx.info.backend, self.ctx.info.device_type)
     }
 
-    /// Encodes the steps of a phase; `timed`: write timestamps from query pair `first` on.
+    /// Encodes the steps of a phase. Untimed, consecutive dispatches share one compute pass
+    /// (wgpu orders them by their buffer use, and fewer passes cost less on every driver);
+    /// `timed`: each op gets its own pass with timestamps, from query pair `timed` on.
     fn encode(&self, enc: &mut wgpu::CommandEncoder, steps: &[Step], offset: u32, timed: Option<&mut u32>) {
-        let mut q = timed;
+        if self.timestamps.is_some() && timed.is_some() {
+            return self.encode_timed(enc, steps, offset, timed);
+        }
+        let mut open: Option<wgpu::ComputePass<'static>> = None;
+        for s in steps {
+            if let Prepared::Clear(buf) = &s.prepared {
+                drop(open.take());
+                enc.clear_buffer(buf, 0, None);
+                continue;
+            }
+            let c = open.get_or_insert_with(|| enc.begin_compute_pass(&Default::default()).forget_lifetime());
+            self.record_op(c, &s.prepared, offset);
+        }
+    }
+
+    /// One op in its own compute pass, with its begin and end timestamps.
+    fn encode_timed(&self, enc: &mut wgpu::CommandEncoder, steps: &[Step], offset: u32, timed: Option<&mut u32>) {
+        let (Some(t), Some(k)) = (&self.timestamps, timed) else { return };
         for s in steps {
             let pass = match &s.prepared {
                 Prepared::Clear(buf) => {
@@ -187,30 +206,34 @@ impl GpuEngine {
                 }
                 Prepared::Dispatch { pass, .. } | Prepared::Scan { pass } => &self.passes[*pass],
             };
-            let tw = match (&self.timestamps, q.as_deref_mut()) {
-                (Some(t), Some(k)) => {
-                    *k += 1;
-                    Some(wgpu::ComputePassTimestampWrites {
-                        query_set: &t.set,
-                        beginning_of_pass_write_index: Some(2 * (*k - 1)),
-                        end_of_pass_write_index: Some(2 * (*k - 1) + 1),
-                    })
-                }
-                _ => None,
+            *k += 1;
+            let tw = wgpu::ComputePassTimestampWrites {
+                query_set: &t.set,
+                beginning_of_pass_write_index: Some(2 * (*k - 1)),
+                end_of_pass_write_index: Some(2 * (*k - 1) + 1),
             };
-            let mut c = enc
-                .begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some(pass.def.name), timestamp_writes: tw });
-            match &s.prepared {
-                Prepared::Dispatch { bind, groups, .. } => {
-                    c.set_bind_group(0, bind, &[offset]);
-                    for (pipeline, &g) in pass.pipelines.iter().zip(groups) {
-                        c.set_pipeline(pipeline);
-                        c.dispatch_workgroups(g, 1, 1);
-                    }
+            let mut c = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some(pass.def.name),
+                timestamp_writes: Some(tw),
+            });
+            self.record_op(&mut c, &s.prepared, offset);
+        }
+    }
+
+    /// The dispatches of one prepared op into a compute pass.
+    fn record_op(&self, c: &mut wgpu::ComputePass<'_>, op: &Prepared, offset: u32) {
+        match op {
+            Prepared::Dispatch { pass, bind, groups } => {
+                c.set_bind_group(0, bind, &[offset]);
+                for (pipeline, &g) in self.passes[*pass].pipelines.iter().zip(groups) {
+                    c.set_pipeline(pipeline);
+                    c.dispatch_workgroups(g, 1, 1);
                 }
-                Prepared::Scan { .. } => self.scan.as_ref().expect("a scan pass has its levels").record(pass, &mut c),
-                Prepared::Clear(_) => unreachable!("handled above"),
             }
+            Prepared::Scan { pass } => {
+                self.scan.as_ref().expect("a scan pass has its levels").record(&self.passes[*pass], c)
+            }
+            Prepared::Clear(_) => unreachable!("clears are encoder commands"),
         }
     }
 

@@ -104,7 +104,9 @@ fn prepare(cx: &Context, op: &'static Op, par: &mut [usize]) -> Step {
                         .map(|b| {
                             let f = op.field_of(b.name);
                             match (*op, b.name) {
-                                (Op::Gather { .. }, "dst") => cx.fields.other(f, par[index_of(decls, f)]),
+                                (Op::Gather { .. }, b) if b.starts_with("dst") => {
+                                    cx.fields.other(f, par[index_of(decls, f)])
+                                }
                                 _ => at(f, par),
                             }
                         })
@@ -116,9 +118,11 @@ fn prepare(cx: &Context, op: &'static Op, par: &mut [usize]) -> Step {
             }
         }
     };
-    if let Op::Gather { field, .. } = *op {
-        let k = index_of(decls, field);
-        par[k] = 1 - par[k];
+    if let Op::Gather { fields, .. } = *op {
+        for f in fields {
+            let k = index_of(decls, f);
+            par[k] = 1 - par[k];
+        }
     }
     Step { op, prepared, parity_after: par.to_vec() }
 }
