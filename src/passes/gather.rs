@@ -12,16 +12,27 @@ use rayon::prelude::*;
 const BINDINGS: &[super::Binding] = &[read("sorted"), read("src"), write("dst")];
 const ENTRIES: &[super::Entry] = &[entry("gather", Domain::Particles)];
 
-/// The gather of a vector field (positions, velocities).
-pub const GATHER_VECTOR: PassDef = PassDef {
-    name: "gather_vector",
-    wgsl: include_str!("gather.wgsl"),
-    defines: "alias Elem = Vector;\n",
-    bindings: BINDINGS,
-    entries: ENTRIES,
-    form: GpuForm::Particle,
-    twin: twin::<Vector>,
-};
+/// A gather of one field of the element type `defines` names.
+const fn single(name: &'static str, defines: &'static str, twin: super::Twin) -> PassDef {
+    PassDef {
+        name,
+        wgsl: include_str!("gather.wgsl"),
+        defines,
+        bindings: BINDINGS,
+        entries: ENTRIES,
+        form: GpuForm::Particle,
+        twin,
+    }
+}
+
+/// The gather of a vector field.
+pub const GATHER_VECTOR: PassDef = single("gather_vector", "alias Elem = Vector;\n", twin::<Vector>);
+
+/// The gather of a u32 field (kinds).
+pub const GATHER_U32: PassDef = single("gather_u32", "alias Elem = u32;\n", twin::<u32>);
+
+/// The gather of a f32 field (a carried density).
+pub const GATHER_F32: PassDef = single("gather_f32", "alias Elem = f32;\n", twin::<f32>);
 
 /// The gather of three vector fields in one dispatch (positions and both velocities): one
 /// dispatch instead of three, which matters where dispatches are dear (small runs, software
@@ -34,28 +45,6 @@ pub const GATHER_VECTOR3: PassDef = PassDef {
     entries: &[entry("gather3", Domain::Particles)],
     form: GpuForm::Particle,
     twin: twin::<Vector>,
-};
-
-/// The gather of a u32 field (kinds).
-pub const GATHER_U32: PassDef = PassDef {
-    name: "gather_u32",
-    wgsl: include_str!("gather.wgsl"),
-    defines: "alias Elem = u32;\n",
-    bindings: BINDINGS,
-    entries: ENTRIES,
-    form: GpuForm::Particle,
-    twin: twin::<u32>,
-};
-
-/// The gather of a f32 field (a carried density).
-pub const GATHER_F32: PassDef = PassDef {
-    name: "gather_f32",
-    wgsl: include_str!("gather.wgsl"),
-    defines: "alias Elem = f32;\n",
-    bindings: BINDINGS,
-    entries: ENTRIES,
-    form: GpuForm::Particle,
-    twin: twin::<f32>,
 };
 
 /// The gather of the ids, which also records where each id now sits (`index_of_id`).
