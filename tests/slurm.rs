@@ -245,6 +245,10 @@ fn same_runs(a: &Path, b: &Path) {
                     v
                 };
                 assert_eq!(strip(&x), strip(&y), "{} differs beyond its wall time", rel.display());
+            } else if rel == Path::new(".sloshsph-manifest.json") {
+                // Every run has its own id (docs/reliability.md); the files it lists must agree.
+                let files = |t: &[u8]| serde_json::from_slice::<serde_json::Value>(t).unwrap()["files"].clone();
+                assert_eq!(files(&x), files(&y), "{} lists other files", rel.display());
             } else {
                 assert!(
                     x == y,
