@@ -65,11 +65,6 @@ impl FieldBuffers {
     pub fn len_bytes(&self, name: &str) -> u64 {
         self.bytes[index_of(self.decls, name)]
     }
-
-    /// GPU memory of all field buffers, both copies of carried ones.
-    pub fn total_bytes(&self) -> u64 {
-        self.decls.iter().zip(&self.bytes).map(|(d, b)| if d.carried() { 2 * b } else { *b }).sum()
-    }
 }
 
 /// The GPU memory of the field buffers of a run of these sizes (as `FieldBuffers` allocates).

@@ -168,10 +168,6 @@ impl GpuEngine {
         &self.ctx.device
     }
 
-    pub fn batch_capacity(&self) -> usize {
-        self.sizes.batch as usize
-    }
-
     pub fn adapter_name(&self) -> String {
         format!("{} ({:?}, {:?})", self.ctx.info.name, self.ctx.info.backend, self.ctx.info.device_type)
     }
