@@ -70,7 +70,7 @@ pub fn check(case: &Case, gpu_adapter: Option<Option<&str>>) -> Result<String, S
     let (dt, steps) = (case.dt(), case.steps());
     let fmax = max_body_force(case, &forcing);
     let lim = step_limits(case, fmax);
-    let sizes = gpu_sizes(case, &setup);
+    let sizes = gpu::sizes(&crate::simulation::case_params(case, &setup).1, n, GPU_BATCH);
     let gpu_bytes = gpu::memory_bytes(&crate::schemes::ono2007::SCHEME, &sizes);
     let mut s = String::new();
     let _ = writeln!(s, "case {}: valid", case.name);
@@ -125,19 +125,6 @@ fn max_body_force(case: &Case, forcing: &Forcing) -> f64 {
         k += stride;
     }
     fmax
-}
-
-/// The sizes of the run's GPU buffers.
-fn gpu_sizes(case: &Case, setup: &Setup) -> crate::fields::Sizes {
-    crate::fields::Sizes {
-        particles: setup.pos.len() as u64,
-        cells: setup.grid.n_cells() as u64,
-        watched: setup.probes.all().len() as u64,
-        columns: (case.tank.width / (case.output.wave_strip as f64 * case.particles.spacing)).ceil() as u64,
-        batch: GPU_BATCH as u64,
-        reduce: crate::passes::probes::REDUCE as u64,
-        faults: gpu::FAULTS,
-    }
 }
 
 /// What shakes the tank, in a line.

@@ -115,11 +115,8 @@ impl Simulation {
     pub fn start(case: &Case, choice: &BackendChoice, restore: Option<(&StepState, u64)>) -> Result<Self, String> {
         let forcing = Forcing::from_case(case).map_err(|e| e.to_string())?;
         let setup = Setup::from_case(case);
-        let columns = Columns::new(case.tank.width, case.particles.spacing, case.output.wave_strip, case.fluid.depth);
         let watched = setup.probes.all();
-        let layout =
-            ProbeLayout { watched: watched.len() as u32, columns: columns.n as u32, column_width: columns.width };
-        let params = SimParams::new(case, &setup.grid, setup.pos.len(), layout);
+        let (columns, params) = case_params(case, &setup);
         let housner = Housner {
             rho: case.fluid.density,
             g: case.gravity,
@@ -202,6 +199,15 @@ impl Simulation {
     pub fn fluid_mass(&self) -> f64 {
         self.n_fluid as f64 * self.params.mass as f64
     }
+}
+
+/// The surface columns of a case and the parameters every pass reads (with the probe layout
+/// they imply): what a run sets up, and what `check` sizes the GPU buffers by.
+pub fn case_params(case: &Case, setup: &Setup) -> (Columns, SimParams) {
+    let columns = Columns::new(case.tank.width, case.particles.spacing, case.output.wave_strip, case.fluid.depth);
+    let watched = setup.probes.all().len() as u32;
+    let layout = ProbeLayout { watched, columns: columns.n as u32, column_width: columns.width };
+    (columns, SimParams::new(case, &setup.grid, setup.pos.len(), layout))
 }
 
 fn gpu_engine(
