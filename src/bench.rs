@@ -5,8 +5,8 @@
 use crate::case::{Case, LoadedCase};
 use crate::engine::cpu::CpuEngine;
 use crate::engine::gpu;
+use crate::passes::neighbours::{GridFeed, Neighbours};
 use crate::plot;
-use crate::schemes::ono2007;
 use crate::setup::Setup;
 use crate::simulation::{BackendChoice, GPU_BATCH, Simulation};
 use serde::Serialize;
@@ -74,7 +74,13 @@ fn mean_neighbours(case: &Case) -> f64 {
     let mut probes = Vec::new();
     sim.compute_batch(1, &mut probes).expect("the initial lattice is inside the grid");
     let cpu = sim.backend.as_any().and_then(|b| b.downcast_ref::<CpuEngine>()).expect("the CPU engine");
-    cpu.neighbour_entries() as f64 / n as f64
+    let pos = cpu.field::<crate::dim::Vector>("pos");
+    let mut grid = GridFeed::new(&sim.params, cpu.field("cell_start"), pos);
+    let mut pairs = 0usize;
+    for (i, &x) in pos.iter().enumerate() {
+        grid.visit(i, x, |_| pairs += 1);
+    }
+    pairs as f64 / n as f64
 }
 
 fn run_one(case: &Case, which: BenchBackend, opts: &BenchOptions) -> Result<BenchRow, String> {
@@ -106,7 +112,8 @@ fn run_one(case: &Case, which: BenchBackend, opts: &BenchOptions) -> Result<Benc
     }
     let wall = t0.elapsed().as_secs_f64();
     let n = sim.n_fluid + sim.n_wall;
-    let bytes = gpu::memory_bytes(&ono2007::SCHEME, &gpu::sizes(&sim.params, n, GPU_BATCH));
+    let bytes =
+        gpu::memory_bytes(&crate::schemes::of_kind(sim.case.scheme.kind), &gpu::sizes(&sim.params, n, GPU_BATCH));
     Ok(BenchRow {
         backend: match which {
             BenchBackend::Cpu => "cpu".into(),
@@ -170,12 +177,12 @@ pub fn bench(base: &LoadedCase, opts: &BenchOptions) -> Result<Vec<BenchRow>, St
             rows.push(row);
         }
     }
-    write_csv(&opts.out, &rows)?;
+    write_csv(&opts.out, &rows, &crate::schemes::of_kind(base.case.scheme.kind).recording)?;
     write_plot(&opts.out.with_extension("svg"), &rows)?;
     Ok(rows)
 }
 
-fn write_csv(path: &Path, rows: &[BenchRow]) -> Result<(), String> {
+fn write_csv(path: &Path, rows: &[BenchRow], recording: &crate::schemes::recording::Recording) -> Result<(), String> {
     let mut w = csv::Writer::from_path(path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
     let mut header: Vec<String> = [
         "backend",
@@ -195,7 +202,7 @@ fn write_csv(path: &Path, rows: &[BenchRow]) -> Result<(), String> {
     .iter()
     .map(|s| s.to_string())
     .collect();
-    let pass_names = ono2007::RECORDING.pass_names();
+    let pass_names = recording.pass_names();
     header.extend(pass_names.iter().map(|n| format!("{n}_us")));
     w.write_record(&header).map_err(|e| e.to_string())?;
     for r in rows {

@@ -125,7 +125,37 @@ pub struct Particles {
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum SchemeKind {
+    /// The paper's scheme (docs/scheme.md).
     Ono2007,
+    /// Weakly-compressible δ-SPH with Adami walls (docs/delta-sph.md).
+    #[serde(rename = "delta-sph")]
+    DeltaSph,
+}
+
+impl SchemeKind {
+    /// The kernel the scheme uses.
+    pub fn kernel(self) -> crate::kernel::KernelKind {
+        match self {
+            SchemeKind::Ono2007 => crate::kernel::KernelKind::CubicSpline,
+            SchemeKind::DeltaSph => crate::kernel::KernelKind::Wendland,
+        }
+    }
+
+    /// h/dx when the case does not set it: the paper's 1.3; for δ-SPH the value of the study in
+    /// docs/validation.md.
+    pub fn default_h_over_dx(self) -> f64 {
+        match self {
+            SchemeKind::Ono2007 => 1.3,
+            SchemeKind::DeltaSph => 1.5,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            SchemeKind::Ono2007 => "ono2007",
+            SchemeKind::DeltaSph => "delta-sph",
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
@@ -142,9 +172,9 @@ pub enum NegativePressure {
 pub struct Scheme {
     #[serde(default = "d_kind")]
     pub kind: SchemeKind,
-    /// Smoothing length over spacing; the support radius is 2h.
-    #[serde(default = "d_h_over_dx")]
-    pub h_over_dx: f64,
+    /// Smoothing length over spacing; the support radius is 2h (default: per kind).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub h_over_dx: Option<f64>,
     #[serde(default = "d_alpha_pi")]
     pub alpha_pi: f64,
     #[serde(default)]
@@ -169,6 +199,23 @@ pub struct Scheme {
     /// [min, max] of ρ/ρ0 (after the free-surface reset): a particle outside stops the run.
     #[serde(default = "d_density_band")]
     pub density_band: [f64; 2],
+    /// δ-SPH: δ of the density diffusion.
+    #[serde(default = "d_delta")]
+    pub delta: f64,
+    /// δ-SPH: the speed of sound c₀, m/s (default 10 √(g H), H the fluid depth).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sound_speed: Option<f64>,
+}
+
+fn d_delta() -> f64 {
+    0.1
+}
+
+impl Scheme {
+    /// h/dx: the case's, or the kind's default.
+    pub fn h_over_dx(&self) -> f64 {
+        self.h_over_dx.unwrap_or(self.kind.default_h_over_dx())
+    }
 }
 
 fn d_density_band() -> [f64; 2] {
@@ -177,9 +224,6 @@ fn d_density_band() -> [f64; 2] {
 
 fn d_kind() -> SchemeKind {
     SchemeKind::Ono2007
-}
-fn d_h_over_dx() -> f64 {
-    1.3
 }
 fn d_alpha_pi() -> f64 {
     0.01
@@ -207,7 +251,7 @@ impl Default for Scheme {
     fn default() -> Self {
         Scheme {
             kind: d_kind(),
-            h_over_dx: d_h_over_dx(),
+            h_over_dx: None,
             alpha_pi: d_alpha_pi(),
             beta_pi: 0.0,
             eta: d_eta(),
@@ -217,6 +261,8 @@ impl Default for Scheme {
             free_surface_beta: d_beta(),
             negative_pressure: d_negative_pressure(),
             density_band: d_density_band(),
+            delta: d_delta(),
+            sound_speed: None,
         }
     }
 }
@@ -250,6 +296,10 @@ pub struct Time {
     /// Seconds over which gravity rises smoothly from 0 at the start (0: full gravity at once).
     #[serde(default)]
     pub gravity_ramp: f64,
+    /// δ-SPH: a damping −c·v, c in 1/s, on the fluid during the settling only, which removes
+    /// the start-up ringing of the column (docs/delta-sph.md); 0: none.
+    #[serde(default)]
+    pub settling_damping: f64,
 }
 
 fn d_cfl() -> f64 {
@@ -336,6 +386,9 @@ pub struct Output {
     /// Steps between checkpoints (`checkpoint.bin`); 0: only on Ctrl-C / SIGTERM.
     #[serde(default)]
     pub checkpoint_every: u64,
+    /// Wave gauges besides the two at the side walls: x of each vertical line, m (gauges.csv).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub gauges: Vec<f64>,
 }
 
 fn d_vtk() -> bool {
@@ -372,6 +425,7 @@ impl Default for Output {
             wave_strip: d_strip(),
             vtk: d_vtk(),
             checkpoint_every: 0,
+            gauges: Vec::new(),
         }
     }
 }
@@ -659,23 +713,23 @@ impl Case {
     /// The scheme's parameters, and enough wall layers for the kernel's support.
     fn check_scheme(&self) -> Result<(), (String, String)> {
         let s = &self.scheme;
-        if !(s.h_over_dx.is_finite() && s.h_over_dx >= 1.0 && s.h_over_dx <= 4.0) {
+        let h_over_dx = s.h_over_dx();
+        if !(h_over_dx.is_finite() && (1.0..=4.0).contains(&h_over_dx)) {
             return err(
                 "scheme.h_over_dx",
                 format!(
-                    "{} is not allowed: h must be between 1 and 4 particle spacings (the paper's 2.6 dx support is 1.3)",
-                    s.h_over_dx
+                    "{h_over_dx} is not allowed: h must be between 1 and 4 particle spacings (the paper's 2.6 dx support is 1.3)"
                 ),
             );
         }
-        let layers_needed = (2.0 * s.h_over_dx - 1e-9).ceil() as u32;
+        let layers_needed = (2.0 * h_over_dx - 1e-9).ceil() as u32;
         if self.tank.wall_layers < layers_needed {
             return err(
                 "tank.wall_layers",
                 format!(
                     "{} layers are too few: the support radius 2h = {:.2} dx needs at least {layers_needed}",
                     self.tank.wall_layers,
-                    2.0 * s.h_over_dx
+                    2.0 * h_over_dx
                 ),
             );
         }
@@ -687,6 +741,22 @@ impl Case {
         }
         if !(s.beta_pi.is_finite() && s.beta_pi >= 0.0) {
             return err("scheme.beta_pi", format!("{} is not allowed: must be ≥ 0", s.beta_pi));
+        }
+        let c = self.time.settling_damping;
+        if !(c.is_finite() && c >= 0.0) {
+            return err("time.settling_damping", format!("{c} is not allowed: must be ≥ 0 (1/s)"));
+        }
+        if c > 0.0 && s.kind == SchemeKind::Ono2007 {
+            return err(
+                "time.settling_damping",
+                "is a δ-SPH option: the paper's scheme (scheme.kind = \"ono2007\") has no settling damping".into(),
+            );
+        }
+        if !(s.delta.is_finite() && (0.0..=1.0).contains(&s.delta)) {
+            return err("scheme.delta", format!("{} is not allowed: δ must be between 0 and 1", s.delta));
+        }
+        if let Some(c0) = s.sound_speed {
+            pos("scheme.sound_speed", c0, "the speed of sound c₀ (m/s)")?;
         }
         if !(s.eta.is_finite() && s.eta >= 0.0) {
             return err("scheme.eta", format!("{} is not allowed: must be ≥ 0", s.eta));
@@ -835,6 +905,15 @@ impl Case {
         if o.time_window > 10_000 {
             return err("output.time_window", format!("{} is not allowed: at most 10000 steps", o.time_window));
         }
+        if let Some(x) = o.gauges.iter().find(|x| !(x.is_finite() && **x > 0.0 && **x < self.tank.width)) {
+            return err(
+                "output.gauges",
+                format!("{x} is not allowed: a gauge lies inside the tank, 0 < x < tank.width"),
+            );
+        }
+        if o.gauges.len() > 64 {
+            return err("output.gauges", format!("{} gauges are too many: at most 64", o.gauges.len()));
+        }
         if o.wave_strip < 1 || (o.wave_strip as f64) * dx * 2.0 > self.tank.width {
             return err(
                 "output.wave_strip",
@@ -911,26 +990,58 @@ impl Case {
     }
 
     /// The speed of sound that bounds the time step, c₀ = √(γB/ρ0).
+    /// (Paper's scheme: c₀ = √(γB/ρ0); δ-SPH: `scheme.sound_speed`, default 10 √(g H).)
     pub fn acoustic_speed(&self) -> f64 {
-        (self.scheme.gamma as f64 * self.scheme.b / self.fluid.density).sqrt()
+        match self.scheme.kind {
+            SchemeKind::Ono2007 => (self.scheme.gamma as f64 * self.scheme.b / self.fluid.density).sqrt(),
+            SchemeKind::DeltaSph => self.scheme.sound_speed.unwrap_or(10.0 * (self.gravity * self.fluid.depth).sqrt()),
+        }
     }
 
     /// Smoothing length h = h_over_dx · dx.
     pub fn h(&self) -> f64 {
-        self.scheme.h_over_dx * self.particles.spacing
+        self.scheme.h_over_dx() * self.particles.spacing
     }
 
-    /// The resolved time step.
+    /// The resolved time step. `"cfl"`: the acoustic limit cfl · h / c₀; for δ-SPH also the
+    /// viscous limit 0.125 h² / ν and the body-force limit 0.25 √(h / |f|max) (gravity plus the
+    /// sinusoid's peak; a record's peak is not known before it is read, and is far below the
+    /// acoustic limit at any practical resolution: docs/delta-sph.md).
     pub fn dt(&self) -> f64 {
         match self.time.dt {
             TimeStep::Fixed(dt) => dt,
-            TimeStep::Rule(TimeStepRule::Cfl) => self.time.cfl * self.h() / self.acoustic_speed(),
+            TimeStep::Rule(TimeStepRule::Cfl) => {
+                let acoustic = self.time.cfl * self.h() / self.acoustic_speed();
+                if self.scheme.kind == SchemeKind::Ono2007 {
+                    return acoustic;
+                }
+                let h = self.h();
+                let nu = self.fluid.viscosity / self.fluid.density;
+                let viscous = if nu > 0.0 { 0.125 * h * h / nu } else { f64::INFINITY };
+                let peak = match self.excitation.kind {
+                    ExcitationKind::Sinusoid => {
+                        self.excitation.amplitude.unwrap_or(0.0) * self.excitation.omega.unwrap_or(0.0).powi(2)
+                    }
+                    _ => 0.0,
+                };
+                let force = 0.25 * (h / (self.gravity + peak.abs())).sqrt();
+                acoustic.min(viscous).min(force)
+            }
         }
     }
 
     /// Acoustic Courant number c₀ dt / h.
     pub fn acoustic_cfl(&self) -> f64 {
         self.acoustic_speed() * self.dt() / self.h()
+    }
+
+    /// The wave gauges: one half a spacing inside each side wall (at the first fluid column),
+    /// then `output.gauges`.
+    pub fn gauge_x(&self) -> Vec<f64> {
+        let dx = self.particles.spacing;
+        let mut x = vec![0.5 * dx, self.tank.width - 0.5 * dx];
+        x.extend(&self.output.gauges);
+        x
     }
 
     /// Number of steps to reach the end time.

@@ -71,7 +71,7 @@ pub fn check(case: &Case, gpu_adapter: Option<Option<&str>>) -> Result<String, S
     let fmax = max_body_force(case, &forcing);
     let lim = step_limits(case, fmax);
     let sizes = gpu::sizes(&crate::simulation::case_params(case, &setup).1, n, GPU_BATCH);
-    let gpu_bytes = gpu::memory_bytes(&crate::schemes::ono2007::SCHEME, &sizes);
+    let gpu_bytes = gpu::memory_bytes(&crate::schemes::of_kind(case.scheme.kind), &sizes);
     let mut s = String::new();
     let _ = writeln!(s, "case {}: valid", case.name);
     let _ = writeln!(s, "particles: {} fluid + {} wall = {n}", setup.n_fluid, setup.n_wall);

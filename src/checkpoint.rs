@@ -11,7 +11,7 @@
 
 use crate::case::Case;
 use crate::fields::StepState;
-use crate::schemes::ono2007;
+use crate::schemes::Scheme;
 use serde::{Deserialize, Serialize};
 use std::io::Read;
 use std::path::Path;
@@ -19,10 +19,11 @@ use std::path::Path;
 pub const FILE: &str = "checkpoint.bin";
 pub const VERSION: u32 = 2;
 const MAGIC: &[u8; 8] = b"SLOSHCK2";
-/// Bytes of one particle in the payload: position, v_{n−½}, vₙ (f32 pairs) and kind (u32).
 /// Bytes per particle of the paper scheme's step state (positions, half-step and predicted
-/// velocities as f32 pairs, kinds as u32: `StepState::record_bytes`).
+/// velocities as f32 pairs, kinds as u32: `StepState::record_bytes`); δ-SPH adds the density.
 pub const PARTICLE_BYTES: usize = 28;
+/// The most bytes per particle of any scheme's step state (δ-SPH's 32), for the size cap.
+const MAX_PARTICLE_BYTES: usize = 32;
 /// The largest header read, bytes (the time window and pending rows of the largest case are
 /// far smaller).
 const MAX_HEADER: u64 = 256 << 20;
@@ -49,6 +50,11 @@ pub struct Header {
     pub timeseries_hash: u64,
     pub wall_pressure_len: u64,
     pub wall_pressure_hash: u64,
+    /// gauges.csv as for the other CSVs (absent in checkpoints of older builds: 0).
+    #[serde(default)]
+    pub gauges_len: u64,
+    #[serde(default)]
+    pub gauges_hash: u64,
     /// FNV-1a of the record file, for a record excitation.
     pub record_hash: Option<u64>,
 }
@@ -59,12 +65,19 @@ pub fn encode_state(state: &StepState) -> Vec<u8> {
     state.encode()
 }
 
-/// The inverse of `encode_state` for `n` particles (Err: the payload has another length).
-pub fn decode_state(bytes: &[u8], n: usize) -> Result<StepState, String> {
-    if n.checked_mul(PARTICLE_BYTES) != Some(bytes.len()) {
-        return Err(format!("{} bytes of particle state, {n} particles need {}", bytes.len(), n * PARTICLE_BYTES));
+/// The inverse of `encode_state` for `n` particles of `scheme` (Err: the payload has another
+/// length).
+pub fn decode_state(bytes: &[u8], n: usize, scheme: &Scheme) -> Result<StepState, String> {
+    let record = StepState::record_bytes(scheme.fields) as usize;
+    if n.checked_mul(record) != Some(bytes.len()) {
+        return Err(format!(
+            "{} bytes of particle state, {n} particles of scheme {} need {}",
+            bytes.len(),
+            scheme.name,
+            n * record
+        ));
     }
-    StepState::decode(ono2007::FIELDS, bytes)
+    StepState::decode(scheme.fields, bytes)
 }
 
 /// The bytes of a checkpoint file.
@@ -104,7 +117,9 @@ pub fn decode(name: &str, data: &[u8]) -> Result<(Header, StepState), String> {
         return Err(bad(&format!("version {} (this build reads {VERSION})", header.version)));
     }
     let n = usize::try_from(header.n_particles).map_err(|_| bad("n_particles out of range"))?;
-    let state = decode_state(payload, n).map_err(|e| bad(&e))?;
+    // The scheme is the header's case's (`scheme.kind`): its fields are the payload's records.
+    let scheme = crate::schemes::of_kind(header.case.scheme.kind);
+    let state = decode_state(payload, n, &scheme).map_err(|e| bad(&e))?;
     Ok((header, state))
 }
 
@@ -114,7 +129,7 @@ pub fn read(path: &Path) -> Result<(Header, StepState), String> {
     let name = path.display().to_string();
     let meta = std::fs::metadata(path)
         .map_err(|e| format!("cannot read {name}: {e} (is this a run directory with a checkpoint?)"))?;
-    let cap = MAX_HEADER + 24 + crate::case::MAX_PARTICLES as u64 * PARTICLE_BYTES as u64;
+    let cap = MAX_HEADER + 24 + crate::case::MAX_PARTICLES as u64 * MAX_PARTICLE_BYTES as u64;
     if !meta.is_file() {
         return Err(format!("{name}: not a regular file"));
     }

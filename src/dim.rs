@@ -46,3 +46,8 @@ pub fn particle_mass(rho0: f64, dx: f64) -> f64 {
 pub fn cubic_spline_sigma(h: f64) -> f64 {
     10.0 / (7.0 * std::f64::consts::PI * h * h)
 }
+
+/// The Wendland C2 kernel's normalisation σ = 7 / (4 π h²) in 2-D.
+pub fn wendland_sigma(h: f64) -> f64 {
+    7.0 / (4.0 * std::f64::consts::PI * h * h)
+}

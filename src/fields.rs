@@ -43,6 +43,12 @@ pub enum Extent {
     BatchColumns,
     BatchFaults,
     EnergySums,
+    /// One per wave gauge, and per gauge per step of a batch.
+    Gauges,
+    BatchGauges,
+    /// The wall-force reduction: REDUCE partial sums of every wall group's force components,
+    /// then the totals of each step of a batch (`passes::wall_loads`).
+    WallForces,
 }
 
 /// What a field is for.
@@ -72,6 +78,10 @@ pub struct FieldDecl {
 }
 
 impl FieldDecl {
+    pub const fn new(name: &'static str, elem: Elem, extent: Extent, life: Life, snapshot: bool) -> Self {
+        FieldDecl { name, elem, extent, life, snapshot }
+    }
+
     pub fn carried(&self) -> bool {
         matches!(self.life, Life::Carried { .. })
     }
@@ -96,9 +106,24 @@ pub struct Sizes {
     pub batch: u64,
     pub reduce: u64,
     pub faults: u64,
+    pub gauges: u64,
 }
 
 impl Sizes {
+    /// The sizes of a run with these parameters, `n` particles and batches of `batch` steps.
+    pub fn of(params: &crate::params::SimParams, n: usize, batch: usize) -> Self {
+        Sizes {
+            particles: n as u64,
+            cells: params.grid().n_cells() as u64,
+            watched: params.n_watched as u64,
+            columns: params.n_columns as u64,
+            batch: batch as u64,
+            reduce: crate::passes::flow::REDUCE as u64,
+            faults: crate::engine::gpu::FAULTS,
+            gauges: params.n_gauges as u64,
+        }
+    }
+
     pub fn len(&self, e: Extent) -> u64 {
         match e {
             Extent::Particles => self.particles,
@@ -109,6 +134,9 @@ impl Sizes {
             Extent::BatchColumns => self.columns * self.batch,
             Extent::BatchFaults => self.faults * self.batch,
             Extent::EnergySums => self.reduce + self.batch,
+            Extent::Gauges => self.gauges,
+            Extent::BatchGauges => self.gauges * self.batch,
+            Extent::WallForces => crate::passes::wall_loads::SUMS as u64 * (self.reduce + self.batch),
         }
     }
 }

@@ -1,10 +1,105 @@
-//! Monaghan–Lattanzio cubic spline kernel in 2-D (docs/design.md).
+//! The smoothing kernels: the Monaghan–Lattanzio cubic spline of the paper's scheme and the
+//! Wendland C2 kernel of the δ-SPH scheme (docs/design.md), each chosen by its scheme.
 //!
-//! Support radius 2h, normalisation σ = 10 / (7 π h²). The gradient is returned as
+//! Both have support radius 2h; the normalisations come from `dim` (2-D: cubic σ = 10 / (7 π h²),
+//! Wendland σ = 7 / (4 π h²)). The gradient is returned as
 //! (dW/dr) / r so that ∇ᵢWᵢⱼ = grad_w_over_r · (xᵢ − xⱼ); the factor is finite at r = 0, so
 //! neighbour loops need no special case for the self term (its x_ij is zero).
 //!
-//! The arithmetic here is mirrored operation for operation by `passes/kernel.wgsl`.
+//! The arithmetic here is mirrored operation for operation by `passes/kernel.wgsl` (cubic) and
+//! `passes/wendland.wgsl`.
+
+use crate::params::SimParams;
+
+/// What a neighbour walk evaluates per pair: W(r) and (dW/dr)/r, from the constants a scheme
+/// put in `SimParams` (h, 1/h, σ, σ/h², (2h)²).
+pub trait Kernel: Copy + Send + Sync {
+    fn from_params(p: &SimParams) -> Self;
+    fn w(&self, r: f32) -> f32;
+    /// (dW/dr) / r, finite at r = 0.
+    fn grad_w_over_r(&self, r: f32) -> f32;
+}
+
+/// Which kernel a scheme uses (`SimParams::kernel`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum KernelKind {
+    CubicSpline = 0,
+    Wendland = 1,
+}
+
+impl KernelKind {
+    /// The constants of this kernel for smoothing length h, as the shaders see them.
+    pub fn constants(self, h: f32) -> CubicSpline {
+        match self {
+            KernelKind::CubicSpline => CubicSpline::new(h),
+            KernelKind::Wendland => Wendland::new(h).0,
+        }
+    }
+}
+
+/// Wendland C2: W = σ (1 − q/2)⁴ (2q + 1) for q = r/h < 2, (dW/dr)/r = −5 σ/h² (1 − q/2)³.
+/// The same five constants as the cubic spline, with the Wendland σ.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Wendland(pub CubicSpline);
+
+impl Wendland {
+    pub fn new(h: f32) -> Self {
+        let hd = h as f64;
+        let sigma = crate::dim::wendland_sigma(hd);
+        Wendland(CubicSpline {
+            h,
+            inv_h: (1.0 / hd) as f32,
+            sigma: sigma as f32,
+            grad_sigma: (sigma / (hd * hd)) as f32,
+            support2: (4.0 * hd * hd) as f32,
+        })
+    }
+}
+
+impl Kernel for Wendland {
+    fn from_params(p: &SimParams) -> Self {
+        Wendland(p.kernel())
+    }
+
+    #[inline(always)]
+    fn w(&self, r: f32) -> f32 {
+        let q = r * self.0.inv_h;
+        if q < 2.0 {
+            let t = 1.0 - 0.5 * q;
+            let t2 = t * t;
+            self.0.sigma * (t2 * t2 * (2.0 * q + 1.0))
+        } else {
+            0.0
+        }
+    }
+
+    #[inline(always)]
+    fn grad_w_over_r(&self, r: f32) -> f32 {
+        let q = r * self.0.inv_h;
+        if q < 2.0 {
+            let t = 1.0 - 0.5 * q;
+            -5.0 * self.0.grad_sigma * (t * t * t)
+        } else {
+            0.0
+        }
+    }
+}
+
+impl Kernel for CubicSpline {
+    fn from_params(p: &SimParams) -> Self {
+        p.kernel()
+    }
+
+    #[inline(always)]
+    fn w(&self, r: f32) -> f32 {
+        CubicSpline::w(self, r)
+    }
+
+    #[inline(always)]
+    fn grad_w_over_r(&self, r: f32) -> f32 {
+        CubicSpline::grad_w_over_r(self, r)
+    }
+}
 
 /// Kernel constants derived once from h (kept in `f32`, as the shaders see them).
 #[derive(Clone, Copy, Debug, PartialEq)]

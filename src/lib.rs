@@ -14,6 +14,7 @@ pub mod case;
 pub mod check;
 pub mod checkpoint;
 pub mod checksum;
+pub mod compare;
 pub mod design;
 pub mod dim;
 pub mod engine;

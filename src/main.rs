@@ -85,6 +85,16 @@ enum Command {
     },
     /// Write RUN_DIR/report/: the paper's figures and a table of numbers from a finished run.
     Report { run_dir: PathBuf },
+    /// Overlay runs of one tank (e.g. the two schemes): wave height and left-wall load against
+    /// linear theory, with per-period peaks (compare.md).
+    Compare {
+        /// Two or more run directories.
+        #[arg(required = true, num_args = 1..)]
+        run_dirs: Vec<PathBuf>,
+        /// Where to write the figures and compare.md (default: ./compare).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Sweeps: `sweep SWEEP.toml` runs every point (locally or as a Slurm job array);
     /// `sweep run-one`, `sweep status`, `sweep collect` (docs/sweeps.md).
     Sweep(sloshsph::sweep::cli::SweepArgs),
@@ -306,6 +316,16 @@ fn main() -> ExitCode {
         }
         Command::Bench(args) => cmd_bench(args),
         Command::Study { study } => cmd_study(study),
+        Command::Compare { run_dirs, out } => {
+            let out = out.unwrap_or_else(|| PathBuf::from("compare"));
+            match sloshsph::compare::compare(&run_dirs, &out) {
+                Ok(p) => {
+                    println!("wrote {}", p.display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => fail(exit::BAD_INPUT, e),
+            }
+        }
         Command::Report { run_dir } => match report_in(&run_dir) {
             Ok(p) => {
                 println!("wrote {}", p.display());

@@ -29,6 +29,41 @@ pub struct TimeseriesRow {
     pub housner_force_right: f64,
     pub kinetic_energy: f64,
     pub mass: f64,
+    /// Free-surface elevation above the fill level at the gauges half a spacing inside the
+    /// left and right walls, m (`passes::gauges`; NaN in the files of older builds).
+    #[serde(default = "f64_nan")]
+    pub gauge_left: f64,
+    #[serde(default = "f64_nan")]
+    pub gauge_right: f64,
+    /// δ-SPH: the force the fluid exerts on each wall's particles, as the outward normal load,
+    /// N/m (left −Fx, right +Fx, floor −Fy, roof +Fy), and the base shear Σ Fx over all walls
+    /// and baffles (`passes::wall_loads`); empty for the paper's scheme.
+    #[serde(default)]
+    pub particle_force_left: Option<f64>,
+    #[serde(default)]
+    pub particle_force_right: Option<f64>,
+    #[serde(default)]
+    pub particle_force_floor: Option<f64>,
+    #[serde(default)]
+    pub particle_force_roof: Option<f64>,
+    #[serde(default)]
+    pub base_shear: Option<f64>,
+}
+
+fn f64_nan() -> f64 {
+    f64::NAN
+}
+
+/// One row of `gauges.csv`: the free surface at one wave gauge.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct GaugeRow {
+    pub step: u64,
+    pub t: f64,
+    /// 0 and 1: the gauges half a spacing inside the left and right walls; then `output.gauges`.
+    pub gauge: usize,
+    pub x: f64,
+    /// elevation above the fill level, m
+    pub eta: f64,
 }
 
 /// One row of `wall_pressure.csv`.
@@ -175,4 +210,10 @@ pub struct Pending {
     pub a_x: f64,
     pub surface: crate::probes::Surface,
     pub kinetic_energy: f64,
+    /// Surface elevation at each gauge, m (absent in checkpoints of older builds).
+    #[serde(default)]
+    pub gauges: Vec<f32>,
+    /// (Fx, Fy) on each wall group, N/m (`passes::wall_loads::GROUPS`; empty: not measured).
+    #[serde(default)]
+    pub wall_force: Vec<f32>,
 }

@@ -5,6 +5,7 @@
 
 use crate::case::{Case, NegativePressure};
 use crate::kernel::CubicSpline;
+
 use bytemuck::{Pod, Zeroable};
 
 pub const KIND_FLUID: u32 = 0;
@@ -60,10 +61,33 @@ pub struct SimParams {
     /// The band of ρ/ρ0 outside which a run stops (blow-up detection).
     pub density_min: f32,
     pub density_max: f32,
+
+    /// The scheme's kernel (`KernelKind` as u32); σ and σ/h² above are its constants.
+    pub kernel: u32,
+    /// δ-SPH: c₀² of the linear equation of state p = c₀² (ρ − ρ0), and 1/c₀².
+    pub c0_sq: f32,
+    pub inv_c0_sq: f32,
+    /// δ-SPH: δ h c₀ of the density diffusion.
+    pub delta_hc0: f32,
+
+    /// δ-SPH: α h c₀ of the artificial viscosity, and its 0.01 h² regulariser.
+    pub av_hc0: f32,
+    pub eta2: f32,
+    /// Wave gauges: how many, and the heights their vertical lines are sampled at
+    /// (from `gauge_bottom` in steps of `gauge_step`, up to `gauge_top`).
+    pub n_gauges: u32,
+    pub gauge_step: f32,
+
+    pub gauge_bottom: f32,
+    pub gauge_top: f32,
+    /// The tank's inner faces x = 0, x = tank_width, y = 0, y = tank_height (wall groups).
+    pub tank_width: f32,
+    pub tank_height: f32,
 }
 
 /// The per-step uniform of the GPU passes (twin of `Step` in passes/params.wgsl): the body
-/// force, the first-step flag of the leap-frog and the step's slot in the batch buffers.
+/// force, the first-step flag of the leap-frog, the step's slot in the batch buffers, and the
+/// settling damping rate (δ-SPH: a = … − damping · v during `time.settling`, 1/s).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct StepUniform {
@@ -71,6 +95,36 @@ pub struct StepUniform {
     pub body_y: f32,
     pub first_step: u32,
     pub slot: u32,
+    pub damping: f32,
+    pub pad0: u32,
+    pub pad1: u32,
+    pub pad2: u32,
+}
+
+/// What the host gives each step: the body force of the tank frame and the settling damping.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Drive {
+    pub body: crate::dim::Vector,
+    pub damping: f32,
+}
+
+impl From<crate::dim::Vector> for Drive {
+    fn from(body: crate::dim::Vector) -> Self {
+        Drive { body, damping: 0.0 }
+    }
+}
+
+impl StepUniform {
+    pub fn new(d: Drive, first_step: bool, slot: u32) -> Self {
+        StepUniform {
+            body_x: d.body.x,
+            body_y: d.body.y,
+            first_step: first_step as u32,
+            slot,
+            damping: d.damping,
+            ..Zeroable::zeroed()
+        }
+    }
 }
 
 /// The uniform grid the counting sort bins particles into (fixed for a run).
@@ -105,14 +159,34 @@ pub struct ProbeLayout {
     pub columns: u32,
     /// Width of a surface column, m.
     pub column_width: f64,
+    /// Wave gauges sampled per step.
+    pub gauges: u32,
+    pub gauge_bottom: f64,
+    pub gauge_top: f64,
+    pub gauge_step: f64,
+}
+
+impl ProbeLayout {
+    /// No probes (tests and diagnostics): one surface column of width 1 m, no gauges.
+    pub const NONE: ProbeLayout = ProbeLayout {
+        watched: 0,
+        columns: 1,
+        column_width: 1.0,
+        gauges: 0,
+        gauge_bottom: 0.0,
+        gauge_top: 0.0,
+        gauge_step: 1.0,
+    };
 }
 
 impl SimParams {
     pub fn new(case: &Case, grid: &GridGeometry, n_particles: usize, probes: ProbeLayout) -> Self {
         let dx = case.particles.spacing;
         let rho0 = case.fluid.density;
-        let kernel = CubicSpline::new(case.h() as f32);
+        let kind = case.scheme.kind.kernel();
+        let kernel = kind.constants(case.h() as f32);
         let h = case.h();
+        let c0 = case.acoustic_speed();
         let c_pi = case.scheme.eta * (200.0 * case.gravity * case.fluid.depth).sqrt();
         SimParams {
             n_particles: n_particles as u32,
@@ -147,6 +221,18 @@ impl SimParams {
             two_thirds: 2.0f32 / 3.0f32,
             density_min: case.scheme.density_band[0] as f32,
             density_max: case.scheme.density_band[1] as f32,
+            kernel: kind as u32,
+            c0_sq: (c0 * c0) as f32,
+            inv_c0_sq: (1.0 / (c0 * c0)) as f32,
+            delta_hc0: (case.scheme.delta * h * c0) as f32,
+            av_hc0: (case.scheme.alpha_pi * h * c0) as f32,
+            eta2: (0.01 * h * h) as f32,
+            n_gauges: probes.gauges,
+            gauge_step: probes.gauge_step as f32,
+            gauge_bottom: probes.gauge_bottom as f32,
+            gauge_top: probes.gauge_top as f32,
+            tank_width: case.tank.width as f32,
+            tank_height: case.tank.height as f32,
         }
     }
 

@@ -169,7 +169,7 @@ mod tests {
     fn window_is_centred_and_truncated_at_the_ends() {
         let mut w = TimeWindow::new(2);
         for step in 0..10u64 {
-            let p = StepProbes { wall_pressure: vec![step as f32], column_top: vec![], kinetic_energy: 0.0 };
+            let p = StepProbes { wall_pressure: vec![step as f32], ..Default::default() };
             w.push(step, &p);
             if step == 6 {
                 assert!(w.ready(4, step));

@@ -277,7 +277,7 @@ fn tank(r: &mut Report) -> Result<(), String> {
 }
 
 /// The time the excitation starts: `time.settling`, or a record's `excitation.start`.
-fn excitation_start(case: &Case) -> f64 {
+pub(crate) fn excitation_start(case: &Case) -> f64 {
     match case.excitation.kind {
         ExcitationKind::Record => case.excitation.start.unwrap_or(case.time.settling),
         _ => case.time.settling,

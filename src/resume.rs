@@ -69,6 +69,7 @@ pub fn plan(dir: &Path, overrides: &[String]) -> Result<ResumePlan, RunError> {
     let pending = check_history(&name, &header, &original)?;
     check_csv(dir, "timeseries.csv", header.timeseries_len, header.timeseries_hash, &rd)?;
     check_csv(dir, "wall_pressure.csv", header.wall_pressure_len, header.wall_pressure_hash, &rd)?;
+    check_csv(dir, "gauges.csv", header.gauges_len, header.gauges_hash, &rd)?;
     check_record(&name, &header, case)?;
     header.case = case.clone();
     Ok(ResumePlan { dir: rd, loaded, header, state, pending })

@@ -3,7 +3,7 @@
 use crate::case::LoadedCase;
 use crate::exit::RunError;
 use crate::output::Pending;
-use crate::output::{self, CsvOut, SnapshotParticle, TimeseriesRow, WallPressureRow};
+use crate::output::{self, CsvOut, GaugeRow, SnapshotParticle, TimeseriesRow, WallPressureRow};
 use crate::probes::TimeWindow;
 use crate::run_dir::RunDir;
 use crate::simulation::{BackendChoice, GPU_BATCH, Simulation};
@@ -80,12 +80,13 @@ pub fn run_case(loaded: &LoadedCase, opts: &RunOptions) -> Result<Summary, RunEr
     let mut dir = RunDir::create(&opts.out_dir, opts.force)?;
     let ts = CsvOut::create(dir.claim("timeseries.csv")?)?;
     let wp = CsvOut::create(dir.claim("wall_pressure.csv")?)?;
+    let gs = CsvOut::create(dir.claim("gauges.csv")?)?;
     let history = History {
         window: TimeWindow::new(loaded.case.output.time_window),
         pending: VecDeque::new(),
         vtk_index: Vec::new(),
     };
-    Run::new(loaded, opts, sim, dir, (ts, wp), history, record_hash).go(0)
+    Run::new(loaded, opts, sim, dir, [ts, wp, gs], history, record_hash).go(0)
 }
 
 /// Continues the run in `opts.out_dir` from its `checkpoint.bin`. Without `overrides` the
@@ -105,13 +106,14 @@ pub fn resume_run(opts: &RunOptions, overrides: &[String]) -> Result<Summary, Ru
     }
     let ts = CsvOut::append(dir.claim("timeseries.csv")?, h.timeseries_len, h.timeseries_hash)?;
     let wp = CsvOut::append(dir.claim("wall_pressure.csv")?, h.wall_pressure_len, h.wall_pressure_hash)?;
+    let gs = CsvOut::append(dir.claim("gauges.csv")?, h.gauges_len, h.gauges_hash)?;
     let history = History {
         window: TimeWindow::from_samples(plan.loaded.case.output.time_window, h.window.clone()),
         pending: plan.pending.into(),
         vtk_index: h.vtk_index.clone(),
     };
     let (step, record_hash) = (h.step, h.record_hash);
-    Run::new(&plan.loaded, opts, sim, dir, (ts, wp), history, record_hash).go(step)
+    Run::new(&plan.loaded, opts, sim, dir, [ts, wp, gs], history, record_hash).go(step)
 }
 
 /// Sets the case up on its backend: a failure here is the backend's (the case and the
@@ -154,6 +156,7 @@ struct Run<'a> {
     dir: RunDir,
     ts: CsvOut,
     wp: CsvOut,
+    gs: CsvOut,
     history: History,
     record_hash: Option<u64>,
     resolved: Resolved,
@@ -173,7 +176,7 @@ impl<'a> Run<'a> {
         opts: &'a RunOptions,
         sim: Simulation,
         dir: RunDir,
-        (ts, wp): (CsvOut, CsvOut),
+        [ts, wp, gs]: [CsvOut; 3],
         history: History,
         record_hash: Option<u64>,
     ) -> Self {
@@ -208,6 +211,7 @@ impl<'a> Run<'a> {
             dir,
             ts,
             wp,
+            gs,
             history,
             record_hash,
             resolved,
@@ -274,6 +278,7 @@ impl<'a> Run<'a> {
     fn abandon(mut self, e: RunError, started: &Instant) -> RunError {
         self.ts.abandon();
         self.wp.abandon();
+        self.gs.abandon();
         if let Some((state, header)) = self.last_good.take()
             && let Ok(path) = self.dir.claim(crate::checkpoint::FILE)
         {
@@ -370,6 +375,8 @@ impl<'a> Run<'a> {
                     a_x: self.sim.body_x(step),
                     surface: self.sim.columns.surface(&probes.column_top),
                     kinetic_energy: probes.kinetic_energy,
+                    gauges: probes.gauges.clone(),
+                    wall_force: probes.wall_force.clone(),
                 });
             }
             while self.history.pending.front().is_some_and(|pd| self.history.window.ready(pd.step, step)) {
@@ -422,6 +429,7 @@ impl<'a> Run<'a> {
 
     /// Writes the rows of output step `pd` to both CSV files and flushes them.
     fn emit(&mut self, pd: &Pending) -> Result<(), String> {
+        let force = |pd: &Pending, k: usize| pd.wall_force.get(k).map(|&f| f as f64);
         let pw = self.history.window.mean(pd.step);
         let dx = self.loaded.case.particles.spacing;
         let (nl, nr) = (self.n_left, self.n_right);
@@ -443,6 +451,13 @@ impl<'a> Run<'a> {
             housner_force_right: hs.wall_force(pd.a_x, slope, Side::Right),
             kinetic_energy: pd.kinetic_energy,
             mass: self.sim.fluid_mass(),
+            gauge_left: self.gauge_eta(pd, 0),
+            gauge_right: self.gauge_eta(pd, 1),
+            particle_force_left: force(pd, 0).map(|f| -f),
+            particle_force_right: force(pd, 2),
+            particle_force_floor: force(pd, 5).map(|f| -f),
+            particle_force_roof: force(pd, 7),
+            base_shear: (!pd.wall_force.is_empty()).then(|| pd.wall_force.iter().step_by(2).map(|&f| f as f64).sum()),
         })?;
         for (k, &y) in self.wall_y.iter().enumerate() {
             let side = if k < nl { Side::Left } else { Side::Right };
@@ -456,8 +471,18 @@ impl<'a> Run<'a> {
                 p_housner: hs.total(pd.a_x, slope, xc, y),
             })?;
         }
+        let depth = self.loaded.case.fluid.depth;
+        for (gauge, (&y, x)) in pd.gauges.iter().zip(self.loaded.case.gauge_x()).enumerate() {
+            self.gs.row(&GaugeRow { step: pd.step, t: pd.t, gauge, x, eta: y as f64 - depth })?;
+        }
         self.ts.flush()?;
-        self.wp.flush()
+        self.wp.flush()?;
+        self.gs.flush()
+    }
+
+    /// The elevation above the fill level at gauge k of output step `pd`.
+    fn gauge_eta(&self, pd: &Pending, k: usize) -> f64 {
+        pd.gauges.get(k).map_or(f64::NAN, |&y| y as f64 - self.loaded.case.fluid.depth)
     }
 
     /// The checkpoint header of the run at step boundary `step`; flushes the CSV files so that
@@ -465,8 +490,9 @@ impl<'a> Run<'a> {
     fn header(&mut self, step: u64) -> Result<crate::checkpoint::Header, String> {
         self.ts.flush()?;
         self.wp.flush()?;
+        self.gs.flush()?;
         let h = &self.history;
-        let ((tl, th), (wl, wh)) = (self.ts.committed(), self.wp.committed());
+        let ((tl, th), (wl, wh), (gl, gh)) = (self.ts.committed(), self.wp.committed(), self.gs.committed());
         Ok(crate::checkpoint::Header {
             version: crate::checkpoint::VERSION,
             run_id: self.dir.run_id(),
@@ -483,6 +509,8 @@ impl<'a> Run<'a> {
             timeseries_hash: th,
             wall_pressure_len: wl,
             wall_pressure_hash: wh,
+            gauges_len: gl,
+            gauges_hash: gh,
             record_hash: self.record_hash,
         })
     }

@@ -34,6 +34,10 @@ pub struct Setup {
     pub pos: Vec<Vector>,
     pub vel: Vec<Vector>,
     pub kind: Vec<u32>,
+    /// The still fluid's hydrostatic density under the gravity at t = 0, with the scheme's
+    /// c₀ (linear: ρ0 (1 + g (y_top − y) / c₀²), y_top the top of the particle's fluid block);
+    /// ρ0 for walls. Used by schemes that carry the density.
+    pub rho: Vec<f32>,
     pub n_fluid: usize,
     pub n_wall: usize,
     pub probes: WallProbes,
@@ -47,8 +51,53 @@ impl Setup {
         let probes = sites.walls(case);
         let n_wall = sites.pos.len() - n_fluid;
         let vel = vec![Vector::ZERO; sites.pos.len()];
-        Setup { pos: sites.pos, vel, kind: sites.kind, n_fluid, n_wall, probes, grid: grid(case) }
+        let rho = hydrostatic_density(case, &sites.pos, &sites.kind);
+        Setup { pos: sites.pos, vel, kind: sites.kind, rho, n_fluid, n_wall, probes, grid: grid(case) }
     }
+
+    /// The particles before the first step, as a scheme's `initial_state` takes them.
+    pub fn initial_particles(&self) -> crate::schemes::InitialParticles {
+        crate::schemes::InitialParticles {
+            pos: self.pos.clone(),
+            vel: self.vel.clone(),
+            kind: self.kind.clone(),
+            rho: self.rho.clone(),
+        }
+    }
+
+    /// For each watched wall particle, the point of the wall face in front of it: half a
+    /// spacing towards the fluid, on the face x = 0, x = width or y = height.
+    pub fn face_points(&self, case: &Case) -> Vec<Vector> {
+        let half = (0.5 * case.particles.spacing) as f32;
+        let at = |id: &u32| self.pos[*id as usize];
+        let left = self.probes.left.iter().map(|id| at(id) + vector(half, 0.0));
+        let right = self.probes.right.iter().map(|id| at(id) - vector(half, 0.0));
+        let roof = self.probes.roof.iter().map(|id| at(id) - vector(0.0, half));
+        left.chain(right).chain(roof).collect()
+    }
+}
+
+/// The hydrostatic density of each fluid particle under the gravity at t = 0 (see `Setup::rho`).
+fn hydrostatic_density(case: &Case, pos: &[Vector], kind: &[u32]) -> Vec<f32> {
+    let rho0 = case.fluid.density;
+    let c0 = case.acoustic_speed();
+    let g = crate::excitation::gravity(case, 0.0);
+    let dx = case.particles.spacing;
+    let default_top = (case.fluid.depth / dx).round() * dx;
+    let top_at = |x: f64, y: f64| -> f64 {
+        let inside = case.fluid.blocks.iter().filter(|b| x > b.x[0] && x < b.x[1] && y > b.y[0] && y < b.y[1]);
+        inside.map(|b| b.y[1]).fold(None, |m: Option<f64>, t| Some(m.map_or(t, |m| m.max(t)))).unwrap_or(default_top)
+    };
+    pos.iter()
+        .zip(kind)
+        .map(|(p, &k)| {
+            if k != KIND_FLUID {
+                return rho0 as f32;
+            }
+            let (x, y) = (p.x as f64, p.y as f64);
+            (rho0 * (1.0 + g * (top_at(x, y) - y) / (c0 * c0))) as f32
+        })
+        .collect()
 }
 
 /// The lattice of a case: sites at cell centres ((i + ½) dx, (j + ½) dx), i and j counted from

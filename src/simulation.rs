@@ -3,17 +3,16 @@
 
 use crate::case::Case;
 use crate::dim::{Vector, vector};
-use crate::engine::Start;
 use crate::engine::backend::{Backend, ParticleSnapshot};
 use crate::engine::cpu::CpuEngine;
 use crate::engine::gpu::{self, GpuEngine};
+use crate::engine::{ProbeInputs, Start};
 use crate::excitation::{Forcing, gravity};
 use crate::faults::Fault;
 use crate::fields::StepState;
-use crate::params::{ProbeLayout, SimParams};
+use crate::params::{Drive, ProbeLayout, SimParams};
 use crate::passes::probes::StepProbes;
 use crate::probes::Columns;
-use crate::schemes::ono2007;
 use crate::setup::{Setup, WallProbes};
 use crate::theory::Housner;
 use std::fmt;
@@ -115,7 +114,8 @@ impl Simulation {
     pub fn start(case: &Case, choice: &BackendChoice, restore: Option<(&StepState, u64)>) -> Result<Self, String> {
         let forcing = Forcing::from_case(case).map_err(|e| e.to_string())?;
         let setup = Setup::from_case(case);
-        let watched = setup.probes.all();
+        let scheme = crate::schemes::of_kind(case.scheme.kind);
+        let inputs = probe_inputs(case, &setup);
         let (columns, params) = case_params(case, &setup);
         let housner = Housner {
             rho: case.fluid.density,
@@ -128,9 +128,9 @@ impl Simulation {
                 return Err(format!("the checkpoint holds {} particles, the case {}", s.particles(), setup.pos.len()));
             }
             Some((s, k)) => (s.clone(), k),
-            None => ((ono2007::SCHEME.initial_state)(setup.pos.clone(), setup.vel.clone(), setup.kind.clone()), 0),
+            None => ((scheme.initial_state)(&setup.initial_particles()), 0),
         };
-        let start = Start { scheme: ono2007::SCHEME, params, state: &state, watched: &watched, steps };
+        let start = Start { scheme, params, state: &state, inputs: &inputs, steps };
         let (backend, backend_note) = open_engine(&start, choice)?;
         Ok(Simulation {
             case: case.clone(),
@@ -162,15 +162,17 @@ impl Simulation {
         self.forcing.a_x(self.time_of(k))
     }
 
+    /// The drive of the step at time t: the body force, and the damping during the settling.
+    pub fn drive(&self, t: f64) -> Drive {
+        let body = vector(self.forcing.a_x(t) as f32, -gravity(&self.case, t) as f32);
+        let settling = t < self.case.time.settling;
+        Drive { body, damping: if settling { self.case.time.settling_damping as f32 } else { 0.0 } }
+    }
+
     /// Computes the next `n` steps (each advanced from the one before), appending their probes.
     pub fn compute_batch(&mut self, n: usize, out: &mut Vec<StepProbes>) -> Result<(), StepError> {
-        let bodies: Vec<Vector> = (0..n as u64)
-            .map(|k| {
-                let t = self.time_of(self.step + k);
-                vector(self.forcing.a_x(t) as f32, -gravity(&self.case, t) as f32)
-            })
-            .collect();
-        let res = self.backend.compute_steps(&bodies, out);
+        let drives: Vec<Drive> = (0..n as u64).map(|k| self.drive(self.time_of(self.step + k))).collect();
+        let res = self.backend.compute_steps(&drives, out);
         match res {
             Ok(()) => {
                 self.step += n as u64;
@@ -201,12 +203,31 @@ impl Simulation {
     }
 }
 
+/// What the probes of a case read: the watched wall particles, the face points in front of
+/// them, the wave gauges.
+pub fn probe_inputs(case: &Case, setup: &Setup) -> ProbeInputs {
+    ProbeInputs {
+        watched: setup.probes.all(),
+        face_pts: setup.face_points(case),
+        gauge_x: case.gauge_x().iter().map(|&x| x as f32).collect(),
+    }
+}
+
 /// The surface columns of a case and the parameters every pass reads (with the probe layout
 /// they imply): what a run sets up, and what `check` sizes the GPU buffers by.
 pub fn case_params(case: &Case, setup: &Setup) -> (Columns, SimParams) {
     let columns = Columns::new(case.tank.width, case.particles.spacing, case.output.wave_strip, case.fluid.depth);
     let watched = setup.probes.all().len() as u32;
-    let layout = ProbeLayout { watched, columns: columns.n as u32, column_width: columns.width };
+    let dx = case.particles.spacing;
+    let layout = ProbeLayout {
+        watched,
+        columns: columns.n as u32,
+        column_width: columns.width,
+        gauges: case.gauge_x().len() as u32,
+        gauge_bottom: 0.5 * dx,
+        gauge_top: case.tank.height,
+        gauge_step: 0.5 * dx,
+    };
     (columns, SimParams::new(case, &setup.grid, setup.pos.len(), layout))
 }
 

@@ -4,6 +4,7 @@
 //! differences against the finest run in OUT/spacing.md.
 
 use crate::case::{Case, LoadedCase, TimeStep};
+use crate::compare::RunSeries;
 use crate::output::TimeseriesRow;
 use crate::plot::{self, Line};
 use crate::run::{RunOptions, run_case};
@@ -95,32 +96,44 @@ fn table(base: &LoadedCase, runs: &[Refined]) -> String {
     );
     let _ = writeln!(
         md,
-        "| k | dx (m) | particles | wall time (s) | RMS Δη_left (m) | RMS Δforce_left (N/m) | RMS Δforce_right (N/m) | peak \\|η_left\\| (m) |\n|---|---|---|---|---|---|---|---|"
+        "| k | dx (m) | particles | wall time (s) | RMS Δη_left (m) | RMS Δforce_left (N/m) | RMS Δforce_right (N/m) | peak \\|η_left\\| (m) | RMS Δgauge_left (m) | RMS Δgauge_left / peak \\|gauge_left\\| | RMS Δload_left (N/m) |\n|---|---|---|---|---|---|---|---|---|---|---|"
     );
     for r in runs {
-        let (mut se, mut sl, mut sr, mut c) = (0.0, 0.0, 0.0, 0.0);
+        let (mut se, mut sl, mut sr, mut sg, mut sp, mut c) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
         for row in r.rows.iter().filter(|row| row.t >= ts) {
             if let Some(f) = fine.rows.iter().find(|f| (f.t - row.t).abs() < 1e-9) {
                 se += (row.eta_left - f.eta_left).powi(2);
                 sl += (row.force_left - f.force_left).powi(2);
                 sr += (row.force_right - f.force_right).powi(2);
+                sg += (row.gauge_left - f.gauge_left).powi(2);
+                sp += (RunSeries::load_left(row) - RunSeries::load_left(f)).powi(2);
                 c += 1.0;
             }
         }
         let rms = |s: f64| if c > 0.0 { (s / c).sqrt() } else { f64::NAN };
-        let peak = r.rows.iter().filter(|row| row.t >= ts).fold(0.0f64, |m, row| m.max(row.eta_left.abs()));
+        let peak_of = |f: &dyn Fn(&TimeseriesRow) -> f64| {
+            r.rows.iter().filter(|row| row.t >= ts).fold(0.0f64, |m, row| m.max(f(row).abs()))
+        };
+        let (peak, peak_gauge) = (peak_of(&|x| x.eta_left), peak_of(&|x| x.gauge_left));
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {:.1} | {:.4} | {:.1} | {:.1} | {peak:.4} |",
+            "| {} | {} | {} | {:.1} | {:.4} | {:.1} | {:.1} | {peak:.4} | {:.4} | {:.3} | {:.1} |",
             r.k,
             r.case.particles.spacing,
             r.particles,
             r.wall,
             rms(se),
             rms(sl),
-            rms(sr)
+            rms(sr),
+            rms(sg),
+            rms(sg) / peak_gauge,
+            rms(sp)
         );
     }
+    let _ = writeln!(
+        md,
+        "\nΔ: against the finest run. gauge_left: the wave gauge half a spacing inside the left wall; load_left: the force on the left wall's particles where the scheme measures it (δ-SPH), else force_left.\n"
+    );
     md
 }
 
@@ -131,6 +144,7 @@ fn plots(out: &Path, ts: f64, runs: &[Refined], md: &mut String) -> Result<(), S
     };
     for (file, title, unit, data) in [
         ("spacing_eta_left.png", "wave height at the left wall", "wave height η (m)", series(&|r| r.eta_left)),
+        ("spacing_gauge_left.png", "gauge at the left wall", "wave height η (m)", series(&|r| r.gauge_left)),
         ("spacing_force_left.png", "load on the left wall", "load per unit width F (N/m)", series(&|r| r.force_left)),
         (
             "spacing_force_right.png",

@@ -271,7 +271,7 @@ fn record_excitation_reproduces_the_sinusoid_and_bad_records_are_refused() {
         let text = std::fs::read_to_string(dir.path().join(d).join("timeseries.csv")).unwrap();
         text.lines()
             .skip(1)
-            .map(|l| l.split(',').map(|x| x.parse::<f64>().unwrap()).collect::<Vec<f64>>())
+            .map(|l| l.split(',').map(|x| x.parse::<f64>().unwrap_or(f64::NAN)).collect::<Vec<f64>>())
             .collect::<Vec<_>>()
     };
     let (r, s) = (read("rec"), read("sin"));

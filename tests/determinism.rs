@@ -60,8 +60,8 @@ fn listed_formulation_equals_the_twins() {
     for k in 0..150 {
         let t = k as f64 * case.dt();
         let body = vector(sim.forcing.a_x(t) as f32, -sloshsph::excitation::gravity(&case, t) as f32);
-        a.compute(body).unwrap();
-        b.compute(body).unwrap();
+        a.compute(body.into()).unwrap();
+        b.compute(body.into()).unwrap();
         for f in ["rho_sum", "rho", "stress", "acc"] {
             assert_eq!(a.arrays.array(f).bytes(), b.arrays.array(f).bytes(), "{f}, step {k}");
         }

@@ -58,6 +58,7 @@ fn readme_and_outputs_md_list_the_columns_a_run_writes() {
     for (file, written) in [
         ("timeseries.csv", out.join("timeseries.csv")),
         ("wall_pressure.csv", out.join("wall_pressure.csv")),
+        ("gauges.csv", out.join("gauges.csv")),
         ("particles/NNNNNN.csv", out.join("particles/000010.csv")),
     ] {
         let columns = header(&written);

@@ -6,19 +6,21 @@
 
 use sloshsph::case::Case;
 use sloshsph::dim::{Vector, vector};
-use sloshsph::engine::Start;
 use sloshsph::engine::backend::Backend;
 use sloshsph::engine::cpu::{CpuEngine, CpuMode};
 use sloshsph::engine::gpu::context::{GpuContext, open};
 use sloshsph::engine::gpu::pipelines::Pass;
 use sloshsph::engine::gpu::scan::GpuScan;
 use sloshsph::engine::gpu::{DEFAULT_WORKGROUP, FieldReader, GpuEngine, decode_order};
-use sloshsph::fields::{Array, StepState};
-use sloshsph::params::{GridGeometry, KIND_FLUID, KIND_WALL, ProbeLayout, SimParams};
+use sloshsph::engine::{ProbeInputs, Start};
+use sloshsph::fields::StepState;
+use sloshsph::params::{Drive, GridGeometry, KIND_FLUID, KIND_WALL, ProbeLayout, SimParams};
+use sloshsph::passes::flow::{REDUCE, kinetic_energy_partials};
 use sloshsph::passes::grid_scan::grid_scan;
-use sloshsph::passes::probes::{REDUCE, StepProbes, kinetic_energy_partials};
-use sloshsph::schemes::ono2007::SCHEME;
+use sloshsph::passes::probes::StepProbes;
+use sloshsph::passes::wall_loads::{SUMS, wall_force_partials};
 use sloshsph::schemes::recording::Op;
+use sloshsph::schemes::{Scheme, delta_sph, ono2007};
 use sloshsph::simulation::{BackendChoice, Simulation};
 use std::sync::OnceLock;
 
@@ -56,12 +58,16 @@ impl Lcg {
     }
 }
 
-/// Parameters, the step state (id order) and watched ids of a random particle set.
-type Particles = (SimParams, StepState, Vec<u32>);
+/// Parameters, the step state (id order) and probe inputs of a random particle set.
+type Particles = (SimParams, StepState, ProbeInputs);
 
-/// `n` particles at random in a box with random velocities, every fifth one a wall particle.
-fn random_particles(n: usize, seed: u64) -> Particles {
-    let case = common::paper(&[]).case;
+const SCHEMES: [Scheme; 2] = [ono2007::SCHEME, delta_sph::SCHEME];
+
+/// `n` particles at random in a box with random velocities (and for δ-SPH densities), every
+/// fifth one a wall particle; probes: 40 watched wall particles, random face points, 3 gauges.
+fn random_particles(n: usize, seed: u64, scheme: Scheme) -> Particles {
+    let kind_key = format!("scheme.kind=\"{}\"", scheme.name);
+    let case = common::paper(&[&kind_key, "time.dt=\"cfl\""]).case;
     let dx = 0.02f32;
     // Side so that the mean spacing is about dx.
     let side = (n as f32).sqrt() * dx;
@@ -73,8 +79,20 @@ fn random_particles(n: usize, seed: u64) -> Particles {
         .collect();
     let grid = GridGeometry::covering([0.0, 0.0], [side as f64 + 0.3, side as f64 + 0.3], 2.0 * case.h());
     let watched: Vec<u32> = (0..n as u32).filter(|i| i % 5 == 4).take(40).collect();
-    let layout = ProbeLayout { watched: watched.len() as u32, columns: 9, column_width: side as f64 / 9.0 };
+    let face_pts = watched.iter().map(|_| vector(0.1 + side * r.next(), 0.1 + side * r.next())).collect();
+    let gauge_x = [0.1 + 0.2 * side, 0.1 + 0.5 * side, 0.1 + 0.9 * side];
+    let layout = ProbeLayout {
+        watched: watched.len() as u32,
+        columns: 9,
+        column_width: side as f64 / 9.0,
+        gauges: gauge_x.len() as u32,
+        gauge_bottom: 0.1,
+        gauge_top: 0.1 + side as f64,
+        gauge_step: 0.01,
+    };
     let mut p = SimParams::new(&case, &grid, n, layout);
+    p.tank_width = 0.1 + 0.5 * side;
+    p.tank_height = 0.1 + 0.5 * side;
     // Random overlaps give huge pressures: a small step keeps every particle in the box.
     p.dt = 1e-6;
     // Random overlaps give densities far outside any physical band: no blow-up detection here.
@@ -82,13 +100,15 @@ fn random_particles(n: usize, seed: u64) -> Particles {
     p.density_max = f32::MAX;
     // Keep the negative pressures: exercise both branches of the EOS.
     p.clamp_negative = 0;
-    let fields = vec![
-        ("pos", Array::Vector(pos)),
-        ("vel", Array::Vector(vel.clone())),
-        ("vpred", Array::Vector(vel)),
-        ("kind", Array::U32(kind)),
-    ];
-    (p, StepState { fields }, watched)
+    let rho: Vec<f32> = (0..n).map(|_| 1000.0 * (1.0 + 0.02 * (r.next() - 0.5))).collect();
+    let init = sloshsph::schemes::InitialParticles { pos, vel, kind, rho };
+    let inputs = ProbeInputs { watched, face_pts, gauge_x: gauge_x.to_vec() };
+    (p, (scheme.initial_state)(&init), inputs)
+}
+
+/// A step's drive: the body force and, on odd steps, a settling damping (exercises δ-SPH's).
+fn drive(b: [f32; 2], k: usize) -> Drive {
+    Drive { body: vector(b[0], b[1]), damping: if k % 2 == 1 { 5.0 } else { 0.0 } }
 }
 
 fn bits<T: bytemuck::Pod>(v: &[T]) -> Vec<u32> {
@@ -98,7 +118,7 @@ fn bits<T: bytemuck::Pod>(v: &[T]) -> Vec<u32> {
 /// The bytes of every field an op wrote that the CPU engine holds, after that op.
 type Written = Vec<(String, &'static str, Vec<u8>)>;
 
-fn cpu_step(cpu: &mut CpuEngine, body: Vector) -> (Written, StepProbes) {
+fn cpu_step(cpu: &mut CpuEngine, body: Drive) -> (Written, StepProbes) {
     let mut log = Vec::new();
     let mut probes = StepProbes::default();
     cpu.step_observed(body, &mut probes, &mut |op, arrays| {
@@ -127,14 +147,15 @@ fn per_cell_sets(sorted: &[u8], start: &[u32]) -> Vec<Vec<u32>> {
 
 /// One step on both engines, op by op: after every dispatch, every field the op wrote has the
 /// CPU twin's bits. Then the probe outputs of the step.
-fn assert_step_matches(gpu: &mut GpuEngine, cpu: &mut CpuEngine, body: Vector, when: &str) {
+fn assert_step_matches(gpu: &mut GpuEngine, cpu: &mut CpuEngine, body: Drive, when: &str) {
+    let scheme = cpu.scheme;
     let (cpu_log, probes) = cpu_step(cpu, body);
     let mut k = 0;
     let mut start = Vec::new();
     let mut batch_out: Vec<(&str, Vec<u8>)> = Vec::new();
     gpu.step_observed(body, &mut |op: &Op, read: FieldReader| {
         for f in op.writes() {
-            if !SCHEME.fields.iter().any(|d| d.name == f && d.on_cpu()) {
+            if !scheme.fields.iter().any(|d| d.name == f && d.on_cpu()) {
                 batch_out.push((f, read(f)));
                 continue;
             }
@@ -168,7 +189,8 @@ fn assert_step_matches(gpu: &mut GpuEngine, cpu: &mut CpuEngine, body: Vector, w
 
 /// The GPU's probe buffers (slot 0) against the CPU's probes of the same step.
 fn assert_probe_outputs(out: &[(&str, Vec<u8>)], probes: &StepProbes, cpu: &CpuEngine, when: &str) {
-    let get = |n: &str| -> &Vec<u8> { &out.iter().rev().find(|(k, _)| *k == n).expect("a probe output").1 };
+    let find = |n: &str| out.iter().rev().find(|(k, _)| *k == n).map(|(_, b)| b);
+    let get = |n: &str| -> &Vec<u8> { find(n).expect("a probe output") };
     let wall: Vec<f32> = bytemuck::pod_collect_to_vec(get("wall_p"));
     assert_eq!(bits(&wall[..probes.wall_pressure.len()]), bits(&probes.wall_pressure), "{when}: probes (walls)");
     let cols: Vec<u32> = bytemuck::pod_collect_to_vec(get("columns"));
@@ -178,6 +200,15 @@ fn assert_probe_outputs(out: &[(&str, Vec<u8>)], probes: &StepProbes, cpu: &CpuE
     let partials = kinetic_energy_partials(cpu.field("vpred"), cpu.field("kind"));
     assert_eq!(bits(&energy[..REDUCE]), bits(&partials), "{when}: probes (energy partial sums)");
     assert_eq!(energy[REDUCE].to_bits(), (probes.kinetic_energy as f32).to_bits(), "{when}: probes (energy)");
+    let eta: Vec<f32> = bytemuck::pod_collect_to_vec(get("eta"));
+    assert_eq!(bits(&eta[..probes.gauges.len()]), bits(&probes.gauges), "{when}: probes (gauges)");
+    assert!(!probes.gauges.is_empty(), "{when}: the gauges ran");
+    if let Some(f) = find("wall_force") {
+        let f: Vec<f32> = bytemuck::pod_collect_to_vec(f);
+        let partials = wall_force_partials(&cpu.params, cpu.field("pos"), cpu.field("kind"), cpu.field("acc"));
+        assert_eq!(bits(&f[..REDUCE * SUMS]), bits(&partials.concat()), "{when}: probes (wall-force partial sums)");
+        assert_eq!(bits(&f[REDUCE * SUMS..][..SUMS]), bits(&probes.wall_force), "{when}: probes (wall forces)");
+    }
     // The CPU's twins returned no fault: no fault word may be set on the GPU either.
     let faults: Vec<u32> = bytemuck::pod_collect_to_vec(get("faults"));
     assert!(faults.iter().all(|&w| w == 0), "{when}: fault words {faults:?}");
@@ -189,23 +220,28 @@ fn assert_same_probes(g: &[StepProbes], c: &[StepProbes], when: &str) {
         assert_eq!(bits(&a.wall_pressure), bits(&b.wall_pressure), "{when}: probes (walls), step {k}");
         assert_eq!(bits(&a.column_top), bits(&b.column_top), "{when}: probes (columns), step {k}");
         assert_eq!(a.kinetic_energy.to_bits(), b.kinetic_energy.to_bits(), "{when}: probes (energy), step {k}");
+        assert_eq!(bits(&a.gauges), bits(&b.gauges), "{when}: probes (gauges), step {k}");
+        assert_eq!(bits(&a.wall_force), bits(&b.wall_force), "{when}: probes (wall forces), step {k}");
     }
 }
 
-/// The generic per-dispatch test: every op of the recording on random input, five steps
-/// (leap-frog included), at two particle counts and two workgroup sizes.
+/// The generic per-dispatch test: every op of each scheme's recording on random input, five
+/// steps (leap-frog included), at two particle counts and two workgroup sizes.
 #[test]
 fn each_dispatch_matches_its_cpu_twin_on_random_input() {
     gpu_test(|| {
-        for (n, seed, wg) in [(3000usize, 1u64, DEFAULT_WORKGROUP), (777, 2, 64)] {
-            let (p, state, watched) = random_particles(n, seed);
-            let start = Start { scheme: SCHEME, params: p, state: &state, watched: &watched, steps: 0 };
+        for (scheme, (n, seed, wg)) in
+            SCHEMES.iter().flat_map(|s| [(*s, (3000usize, 1u64, DEFAULT_WORKGROUP)), (*s, (777, 2, 64))])
+        {
+            let (p, state, inputs) = random_particles(n, seed, scheme);
+            let start = Start { scheme, params: p, state: &state, inputs: &inputs, steps: 0 };
             let mut gpu = GpuEngine::new(device(), &start, 8, wg);
             // The twins as the shaders walk (the listed fast path is checked in tests/determinism.rs).
             let mut cpu = CpuEngine::new(&start);
             cpu.mode = CpuMode::Twin;
             for (k, b) in [[0.3f32, -9.8], [0.1, -9.8], [-0.2, -9.8], [0.0, -9.8], [0.4, -9.8]].iter().enumerate() {
-                assert_step_matches(&mut gpu, &mut cpu, vector(b[0], b[1]), &format!("n = {n}, step {k}"));
+                let when = format!("{}: n = {n}, step {k}", scheme.name);
+                assert_step_matches(&mut gpu, &mut cpu, drive(*b, k), &when);
             }
         }
     });
@@ -215,22 +251,29 @@ fn each_dispatch_matches_its_cpu_twin_on_random_input() {
 #[test]
 fn batched_steps_equal_op_by_op_steps() {
     gpu_test(|| {
-        let (p, state, watched) = random_particles(1000, 3);
-        let start = Start { scheme: SCHEME, params: p, state: &state, watched: &watched, steps: 0 };
-        let mut gpu = GpuEngine::new(device(), &start, 8, DEFAULT_WORKGROUP);
-        let mut cpu = CpuEngine::new(&start);
-        let bodies: Vec<Vector> = (0..7).map(|k| vector(0.05 * k as f32, -9.8)).collect();
-        let (mut pg, mut pc) = (vec![], vec![]);
-        gpu.compute_steps(&bodies, &mut pg).unwrap();
-        cpu.compute_steps(&bodies, &mut pc).unwrap();
-        assert_same_probes(&pg, &pc, "batch of 7");
-        assert_step_matches(&mut gpu, &mut cpu, vector(0.1, -9.8), "after a batch");
-        assert_eq!(gpu.snapshot().unwrap(), cpu.snapshot().unwrap());
+        for scheme in SCHEMES {
+            let (p, state, inputs) = random_particles(1000, 3, scheme);
+            let start = Start { scheme, params: p, state: &state, inputs: &inputs, steps: 0 };
+            let mut gpu = GpuEngine::new(device(), &start, 8, DEFAULT_WORKGROUP);
+            let mut cpu = CpuEngine::new(&start);
+            let drives: Vec<Drive> = (0..7).map(|k| drive([0.05 * k as f32, -9.8], k)).collect();
+            let (mut pg, mut pc) = (vec![], vec![]);
+            gpu.compute_steps(&drives, &mut pg).unwrap();
+            cpu.compute_steps(&drives, &mut pc).unwrap();
+            assert_same_probes(&pg, &pc, &format!("{}: batch of 7", scheme.name));
+            assert_step_matches(&mut gpu, &mut cpu, drive([0.1, -9.8], 1), "after a batch");
+            assert_eq!(gpu.snapshot().unwrap(), cpu.snapshot().unwrap());
+        }
     });
 }
 
-fn run_paper(choice: &BackendChoice, steps: usize) -> (Vec<StepProbes>, sloshsph::engine::backend::ParticleSnapshot) {
-    let case: Case = common::paper(&["time.settling=0.3"]).case;
+type Run = (Vec<StepProbes>, sloshsph::engine::backend::ParticleSnapshot);
+
+fn run_paper(choice: &BackendChoice, steps: usize) -> Run {
+    run_case(common::paper(&["time.settling=0.3"]).case, choice, steps)
+}
+
+fn run_case(case: Case, choice: &BackendChoice, steps: usize) -> Run {
     let mut sim = Simulation::new(&case, choice).unwrap();
     let mut probes = vec![];
     sim.compute_batch(steps, &mut probes).unwrap();
@@ -254,6 +297,26 @@ fn paper_case_500_steps_gpu_equals_cpu_and_gpu_runs_repeat() {
         let (pg2, sg2) = run_paper(&gpu_choice, 500);
         assert_same_probes(&pg, &pg2, "second GPU run");
         assert_eq!(sg, sg2);
+    });
+}
+
+/// The paper tank with the δ-SPH scheme for 500 steps (settling with damping, then 200 steps of
+/// shaking): particle state and every probe value bit-identical on GPU and CPU.
+#[test]
+fn delta_sph_paper_tank_500_steps_gpu_equals_cpu() {
+    gpu_test(|| {
+        let _ = device();
+        let text = include_str!("../cases/paper-tank-delta-sph.toml");
+        let o = ["time.settling=0.1016".to_string(), "time.settling_damping=5".to_string()];
+        let case = Case::from_text("paper-tank-delta-sph", text, &o).unwrap().case;
+        let (pg, sg) = run_case(case.clone(), &gpu_choice(), 500);
+        let (pc, sc) = run_case(case, &BackendChoice::Cpu, 500);
+        assert_same_probes(&pg, &pc, "δ-SPH paper tank");
+        assert!(pc.iter().all(|p| p.wall_force.len() == SUMS && p.gauges.len() == 2));
+        assert_eq!(bits(&sg.pos), bits(&sc.pos), "positions after 500 steps");
+        assert_eq!(bits(&sg.vel), bits(&sc.vel), "velocities after 500 steps");
+        assert_eq!(bits(&sg.rho), bits(&sc.rho), "densities after 500 steps");
+        assert_eq!(bits(&sg.p), bits(&sc.p), "pressures after 500 steps");
     });
 }
 
@@ -315,11 +378,11 @@ fn scan_matches_at_awkward_sizes() {
 fn grid_sort_matches_at_awkward_sizes() {
     gpu_test(|| {
         for n in [1usize, 255, 256, 257, 65_537] {
-            let (p, state, watched) = random_particles(n, n as u64);
-            let start = Start { scheme: SCHEME, params: p, state: &state, watched: &watched, steps: 0 };
+            let (p, state, inputs) = random_particles(n, n as u64, ono2007::SCHEME);
+            let start = Start { scheme: ono2007::SCHEME, params: p, state: &state, inputs: &inputs, steps: 0 };
             let mut gpu = GpuEngine::new(device(), &start, 1, DEFAULT_WORKGROUP);
             let mut cpu = CpuEngine::new(&start);
-            assert_step_matches(&mut gpu, &mut cpu, vector(0.0, -9.8), &format!("n = {n}"));
+            assert_step_matches(&mut gpu, &mut cpu, drive([0.0, -9.8], 0), &format!("n = {n}"));
         }
     });
 }
@@ -416,13 +479,13 @@ fn both_backends_detect_the_same_blow_up() {
 fn a_lost_device_is_an_error_not_a_panic() {
     gpu_test(|| {
         let ctx = open(Some(adapter()), false, 64 << 20, false).expect("the adapter opens");
-        let (p, state, watched) = random_particles(500, 5);
-        let start = Start { scheme: SCHEME, params: p, state: &state, watched: &watched, steps: 0 };
+        let (p, state, inputs) = random_particles(500, 5, ono2007::SCHEME);
+        let start = Start { scheme: ono2007::SCHEME, params: p, state: &state, inputs: &inputs, steps: 0 };
         let mut gpu = GpuEngine::new(ctx, &start, 4, DEFAULT_WORKGROUP);
         let mut out = vec![];
-        gpu.compute_steps(&[vector(0.0, -9.8)], &mut out).unwrap();
+        gpu.compute_steps(&[vector(0.0, -9.8).into()], &mut out).unwrap();
         gpu.device().destroy();
-        let e = gpu.compute_steps(&[vector(0.0, -9.8), vector(0.0, -9.8)], &mut out).unwrap_err();
+        let e = gpu.compute_steps(&[vector(0.0, -9.8).into(), vector(0.0, -9.8).into()], &mut out).unwrap_err();
         assert_eq!(e.fault, sloshsph::faults::Fault::Device);
         assert!(e.detail.is_some());
         assert!(gpu.snapshot().is_err());

@@ -23,7 +23,7 @@ impl Lcg {
 
 fn params_for(grid: &GridGeometry, n: usize, support: f32) -> SimParams {
     let case = common::paper(&[]).case;
-    let mut p = SimParams::new(&case, grid, n, ProbeLayout { watched: 0, columns: 1, column_width: 1.0 });
+    let mut p = SimParams::new(&case, grid, n, ProbeLayout::NONE);
     p.support2 = support * support;
     p
 }

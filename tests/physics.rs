@@ -79,7 +79,7 @@ fn hydrostatic_pressure_after_settling() {
     assert!(rms < 0.25 * rho_g_h, "RMS {rms}");
 }
 
-const NO_PROBES: ProbeLayout = ProbeLayout { watched: 0, columns: 1, column_width: 1.0 };
+const NO_PROBES: ProbeLayout = ProbeLayout::NONE;
 
 fn free_blob(v: impl Fn(usize) -> Vector) -> CpuEngine {
     let case = common::paper(&[]).case;
@@ -122,7 +122,7 @@ fn momentum_is_conserved_without_body_force_or_walls() {
     let (p0, scale) = momentum(&s);
     let mut max_force = 0.0f64;
     for _ in 0..200 {
-        s.compute(Vector::ZERO).unwrap();
+        s.compute(Vector::ZERO.into()).unwrap();
         for a in s.field::<Vector>("acc") {
             max_force = max_force.max((a[0].abs() + a[1].abs()) as f64);
         }
@@ -170,7 +170,7 @@ fn artificial_viscosity_dissipates() {
     };
     let ke = |s: &CpuEngine| s.field::<Vector>("vel").iter().map(|v| (v[0] * v[0] + v[1] * v[1]) as f64).sum::<f64>();
     let ke0 = ke(&two);
-    two.compute(Vector::ZERO).unwrap();
+    two.compute(Vector::ZERO.into()).unwrap();
     let acc = two.by_id("acc");
     let sloshsph::fields::Array::Vector(acc) = acc else { panic!("acc is a vector field") };
     assert!(acc[0].x < 0.0 && acc[1].x > 0.0, "Π must decelerate the approach");

@@ -4,6 +4,7 @@
 use crate::dim::Vector;
 use crate::faults::Fault;
 use crate::fields::{Array, FieldDecl, StepState};
+use crate::params::Drive;
 use crate::passes::probes::StepProbes;
 
 /// Particle state by id at the last computed step: positions, velocities (vₙ), densities,
@@ -19,21 +20,21 @@ pub struct ParticleSnapshot {
 
 impl ParticleSnapshot {
     /// From the snapshot fields of a scheme, by id (`pos`, `vpred` as the velocity, `rho`, the
-    /// pressure of `stress`, `kind`).
+    /// pressure: `press`, or that of `stress`; `kind`).
     pub fn from_fields(fields: &[(&'static str, Array)]) -> Self {
-        let find = |n: &str| &fields.iter().find(|(k, _)| *k == n).unwrap_or_else(|| panic!("snapshot field {n}")).1;
-        let (Array::Vector(pos), Array::Vector(vel), Array::F32(rho), Array::Stress(stress), Array::U32(kind)) =
-            (find("pos"), find("vpred"), find("rho"), find("stress"), find("kind"))
+        let find = |n: &str| fields.iter().find(|(k, _)| *k == n).map(|(_, a)| a);
+        let need = |n: &str| find(n).unwrap_or_else(|| panic!("snapshot field {n}"));
+        let (Array::Vector(pos), Array::Vector(vel), Array::F32(rho), Array::U32(kind)) =
+            (need("pos"), need("vpred"), need("rho"), need("kind"))
         else {
             panic!("snapshot fields of unexpected types")
         };
-        ParticleSnapshot {
-            pos: pos.clone(),
-            vel: vel.clone(),
-            rho: rho.clone(),
-            p: stress.iter().map(|s| s.w).collect(),
-            kind: kind.clone(),
-        }
+        let p = match (find("press"), find("stress")) {
+            (Some(Array::F32(p)), _) => p.clone(),
+            (_, Some(Array::Stress(s))) => s.iter().map(|s| s.w).collect(),
+            _ => panic!("a snapshot needs a pressure field"),
+        };
+        ParticleSnapshot { pos: pos.clone(), vel: vel.clone(), rho: rho.clone(), p, kind: kind.clone() }
     }
 }
 
@@ -55,10 +56,10 @@ pub trait Backend {
     /// One line saying what runs: backend, device or threads.
     fn describe(&self) -> String;
 
-    /// For each body force: advance the previous step (if one was computed), then compute the
+    /// For each step's drive (body force, damping): advance the previous step (if one was computed), then compute the
     /// step and its probes, appended to `out`. The last step is left computed, not advanced, so
     /// that `snapshot` reads its state. On failure `out` holds the steps before it.
-    fn compute_steps(&mut self, bodies: &[Vector], out: &mut Vec<StepProbes>) -> Result<(), BatchFailure>;
+    fn compute_steps(&mut self, drives: &[Drive], out: &mut Vec<StepProbes>) -> Result<(), BatchFailure>;
 
     /// The state of the last computed step, by id (Err: the device failed).
     fn snapshot(&mut self) -> Result<ParticleSnapshot, String>;

@@ -7,10 +7,10 @@ use super::backend::{Backend, BatchFailure, ParticleSnapshot, snapshot_fields};
 use crate::dim::Vector;
 use crate::faults::Fault;
 use crate::fields::{Array, Arrays, ElemType, Sizes, StepState};
-use crate::params::{SimParams, StepUniform};
+use crate::params::{Drive, SimParams, StepUniform};
 use crate::passes::TwinArgs;
 use crate::passes::neighbours::NeighbourLists;
-use crate::passes::probes::{REDUCE, StepProbes};
+use crate::passes::probes::StepProbes;
 use crate::schemes::Scheme;
 use crate::schemes::recording::Op;
 
@@ -59,25 +59,18 @@ pub struct CpuEngine {
 impl CpuEngine {
     /// From the start's step state (the initial particles or a checkpoint).
     pub fn new(start: &Start) -> Self {
-        let Start { scheme, params, state, watched, steps } = *start;
+        let Start { scheme, params, state, inputs, steps } = *start;
         scheme.recording.check(scheme.fields).expect("a scheme's recording is consistent (tested)");
         let n = state.particles();
-        let sizes = Sizes {
-            particles: n as u64,
-            cells: params.grid().n_cells() as u64,
-            watched: watched.len() as u64,
-            columns: params.n_columns as u64,
-            batch: 1,
-            reduce: REDUCE as u64,
-            faults: 3,
-        };
-        let mut arrays = Arrays::new(scheme.fields, &sizes);
+        let mut arrays = Arrays::new(scheme.fields, &Sizes::of(&params, n, 1));
         for (name, a) in &state.fields {
             *arrays.array_mut(name) = a.clone();
         }
         arrays.put("id", (0..n as u32).collect::<Vec<u32>>());
         arrays.put("index_of_id", (0..n as u32).collect::<Vec<u32>>());
-        arrays.put("watched", watched.to_vec());
+        for (name, a) in inputs.arrays(&scheme) {
+            *arrays.array_mut(name) = a;
+        }
         CpuEngine {
             scheme,
             params,
@@ -94,16 +87,17 @@ impl CpuEngine {
     /// The paper's scheme on bare particles (id order), no probes: for tests and diagnostics.
     pub fn from_particles(params: SimParams, pos: Vec<Vector>, vel: Vec<Vector>, kind: Vec<u32>) -> Self {
         let scheme = crate::schemes::ono2007::SCHEME;
-        let state = (scheme.initial_state)(pos, vel, kind);
-        Self::new(&Start { scheme, params, state: &state, watched: &[], steps: 0 })
+        let rho = vec![params.rho0; pos.len()];
+        let state = (scheme.initial_state)(&crate::schemes::InitialParticles { pos, vel, kind, rho });
+        Self::new(&Start { scheme, params, state: &state, inputs: &Default::default(), steps: 0 })
     }
 
     /// Advances the pending step, then computes the next one at the new positions (no probes).
-    pub fn compute(&mut self, body: Vector) -> Result<(), Fault> {
+    pub fn compute(&mut self, drive: Drive) -> Result<(), Fault> {
         self.advance_with(&mut |_, _| {});
         self.lists.fresh = false;
         let mut unused = StepProbes::default();
-        self.run(self.scheme.recording.compute, body, &mut unused, &mut |_, _| {})?;
+        self.run(self.scheme.recording.compute, drive, &mut unused, &mut |_, _| {})?;
         self.pending = true;
         Ok(())
     }
@@ -117,11 +111,11 @@ impl CpuEngine {
     fn run(
         &mut self,
         ops: &[Op],
-        body: Vector,
+        drive: Drive,
         probes: &mut StepProbes,
         seen: &mut dyn FnMut(&Op, &Arrays),
     ) -> Result<(), Fault> {
-        let step = StepUniform { body_x: body.x, body_y: body.y, first_step: self.first_step as u32, slot: 0 };
+        let step = StepUniform::new(drive, self.first_step, 0);
         for op in ops {
             let t0 = self.timers.is_some().then(std::time::Instant::now);
             match *op {
@@ -151,16 +145,16 @@ impl CpuEngine {
     /// every op (the per-dispatch twin test); on a fault the step stays unfinished.
     pub fn step_observed(
         &mut self,
-        body: Vector,
+        drive: Drive,
         probes: &mut StepProbes,
         seen: &mut dyn FnMut(&Op, &Arrays),
     ) -> Result<(), Fault> {
         let rec = self.scheme.recording;
         self.advance_with(seen);
         self.lists.fresh = false;
-        self.run(rec.compute, body, probes, seen)?;
+        self.run(rec.compute, drive, probes, seen)?;
         self.pending = true;
-        self.run(rec.probe, body, probes, seen)?;
+        self.run(rec.probe, drive, probes, seen)?;
         if let Some(t) = self.timers.as_mut() {
             t.steps += 1;
         }
@@ -170,7 +164,7 @@ impl CpuEngine {
     fn advance_with(&mut self, seen: &mut dyn FnMut(&Op, &Arrays)) {
         if self.pending {
             let mut unused = StepProbes::default();
-            self.run(self.scheme.recording.advance, Vector::ZERO, &mut unused, seen)
+            self.run(self.scheme.recording.advance, Drive::default(), &mut unused, seen)
                 .expect("the advance phase cannot fault");
             self.first_step = false;
             self.pending = false;
@@ -207,10 +201,10 @@ impl Backend for CpuEngine {
         format!("cpu ({} threads)", self.threads)
     }
 
-    fn compute_steps(&mut self, bodies: &[Vector], out: &mut Vec<StepProbes>) -> Result<(), BatchFailure> {
-        for (index, &body) in bodies.iter().enumerate() {
+    fn compute_steps(&mut self, drives: &[Drive], out: &mut Vec<StepProbes>) -> Result<(), BatchFailure> {
+        for (index, &drive) in drives.iter().enumerate() {
             let mut p = StepProbes::default();
-            self.step_observed(body, &mut p, &mut |_, _| {}).map_err(|fault| BatchFailure {
+            self.step_observed(drive, &mut p, &mut |_, _| {}).map_err(|fault| BatchFailure {
                 index,
                 fault,
                 detail: None,

@@ -9,13 +9,18 @@
 //! names, in this order, with this access — so a swapped binding fails a test.
 //!
 //! Shared WGSL is pulled in by name with `#import NAME` lines (see `compose`): `params` (the
-//! parameter struct and the step uniform, always first), `kernel`, `neighbours`, `faults`.
+//! parameter struct and the step uniform, always first), `kernel` (the cubic spline), `wendland`,
+//! `cells`, `neighbours`, `adami` (the extrapolated wall pressure), `faults`.
 //! How to add a pass: docs/passes.md.
 
 pub mod cell_sort;
+pub mod delta_force;
 pub mod density;
+pub mod density_step;
+pub mod flow;
 pub mod force;
 pub mod gather;
+pub mod gauges;
 pub mod grid_count;
 pub mod grid_scan;
 pub mod grid_scatter;
@@ -23,6 +28,8 @@ pub mod leapfrog;
 pub mod neighbours;
 pub mod probes;
 pub mod surface_eos_strain;
+pub mod wall_loads;
+pub mod wall_pressure;
 
 use crate::faults::Fault;
 use crate::fields::Arrays;
@@ -61,6 +68,8 @@ pub enum Domain {
     Cells,
     /// The watched wall particles (at least one workgroup).
     Watched,
+    /// The wave gauges (at least one workgroup).
+    Gauges,
     /// The REDUCE strided partial sums of a reduction.
     Reduce,
     /// A single invocation (`@workgroup_size(1)`).
@@ -147,12 +156,21 @@ pub const ALL: &[&PassDef] = &[
     &surface_eos_strain::PASS,
     &force::PASS,
     &probes::PASS,
+    &flow::PASS,
+    &gauges::GAUGES_CUBIC,
+    &gauges::GAUGES_WENDLAND,
+    &wall_pressure::PASS,
+    &delta_force::PASS,
+    &density_step::PASS,
+    &wall_loads::PASS,
 ];
 
 /// The shared WGSL modules, by the name `#import` uses.
 const MODULES: &[(&str, &str)] = &[
     ("params", include_str!("params.wgsl")),
     ("kernel", include_str!("kernel.wgsl")),
+    ("wendland", include_str!("wendland.wgsl")),
+    ("adami", include_str!("adami.wgsl")),
     ("cells", include_str!("cells.wgsl")),
     ("neighbours", include_str!("neighbours.wgsl")),
     ("faults", include_str!("faults.wgsl")),

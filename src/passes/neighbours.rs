@@ -13,7 +13,7 @@
 //!   bits; `tests/determinism.rs` asserts it.
 
 use crate::dim::{Vector, norm2};
-use crate::kernel::CubicSpline;
+use crate::kernel::{CubicSpline, Kernel};
 use crate::params::SimParams;
 
 /// Cell coordinates of a point, or None when it lies outside the grid.
@@ -60,22 +60,29 @@ pub trait Neighbours {
     fn visit(&mut self, i: usize, xi: Vector, f: impl FnMut(Pair));
 }
 
-/// The grid walk, as the shaders do it.
+/// The grid walk, as the shaders do it, evaluating the kernel K (the scheme's).
 #[derive(Clone, Copy)]
-pub struct GridFeed<'a> {
+pub struct GridFeed<'a, K: Kernel = CubicSpline> {
     pub p: &'a SimParams,
-    pub kernel: CubicSpline,
+    pub kernel: K,
     pub cell_start: &'a [u32],
     pub pos: &'a [Vector],
 }
 
 impl<'a> GridFeed<'a> {
+    /// The walk with the cubic spline (the paper's scheme).
     pub fn new(p: &'a SimParams, cell_start: &'a [u32], pos: &'a [Vector]) -> Self {
-        GridFeed { p, kernel: p.kernel(), cell_start, pos }
+        Self::with_kernel(p, cell_start, pos)
     }
 }
 
-impl Neighbours for GridFeed<'_> {
+impl<'a, K: Kernel> GridFeed<'a, K> {
+    pub fn with_kernel(p: &'a SimParams, cell_start: &'a [u32], pos: &'a [Vector]) -> Self {
+        GridFeed { p, kernel: K::from_params(p), cell_start, pos }
+    }
+}
+
+impl<K: Kernel> Neighbours for GridFeed<'_, K> {
     #[inline(always)]
     fn visit(&mut self, _i: usize, xi: Vector, mut f: impl FnMut(Pair)) {
         let (cx, cy) = cell_coords(self.p, xi).expect("binned by grid_count");
@@ -145,12 +152,12 @@ impl ListBlock {
 
 /// The grid walk that also appends every pair to the block's lists (particles of a block in
 /// order, one `visit` each).
-pub struct ListRecorder<'a, 'b> {
-    pub grid: GridFeed<'a>,
+pub struct ListRecorder<'a, 'b, K: Kernel = CubicSpline> {
+    pub grid: GridFeed<'a, K>,
     pub block: &'b mut ListBlock,
 }
 
-impl Neighbours for ListRecorder<'_, '_> {
+impl<K: Kernel> Neighbours for ListRecorder<'_, '_, K> {
     #[inline(always)]
     fn visit(&mut self, _i: usize, xi: Vector, mut f: impl FnMut(Pair)) {
         let blk = &mut *self.block;

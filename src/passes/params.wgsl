@@ -35,6 +35,18 @@ struct Params {
     two_thirds: f32,
     density_min: f32,
     density_max: f32,
+    kernel: u32,
+    c0_sq: f32,
+    inv_c0_sq: f32,
+    delta_hc0: f32,
+    av_hc0: f32,
+    eta2: f32,
+    n_gauges: u32,
+    gauge_step: f32,
+    gauge_bottom: f32,
+    gauge_top: f32,
+    tank_width: f32,
+    tank_height: f32,
 }
 
 // One per step of a batch, bound at a dynamic offset (twin of `StepUniform`).
@@ -43,6 +55,10 @@ struct Step {
     body_y: f32,
     first_step: u32,
     slot: u32,
+    damping: f32,
+    pad0: u32,
+    pad1: u32,
+    pad2: u32,
 }
 
 @group(0) @binding(0) var<uniform> P: Params;

@@ -1,20 +1,41 @@
 //! Schemes: each is a list of fields and a recording of its step over the shared passes
 //! (`passes`). A new scheme is a new recording, never a branch inside a pass.
 
+pub mod delta_sph;
 pub mod ono2007;
 pub mod recording;
 
+use crate::case::SchemeKind;
 use crate::dim::Vector;
 use crate::fields::{FieldDecl, StepState};
+use crate::kernel::KernelKind;
 use recording::Recording;
 
 /// A scheme as the engines run it.
 #[derive(Clone, Copy, Debug)]
 pub struct Scheme {
     pub name: &'static str,
+    pub kernel: KernelKind,
     pub fields: &'static [FieldDecl],
     pub recording: Recording,
-    /// The step state of particles at rest before the first step, from positions, velocities
-    /// and kinds by id: every checkpointed field of `fields`.
-    pub initial_state: fn(Vec<Vector>, Vec<Vector>, Vec<u32>) -> StepState,
+    /// The step state before the first step, by id: every checkpointed field of `fields`.
+    pub initial_state: fn(&InitialParticles) -> StepState,
+}
+
+/// The particles of a case before the first step, by id.
+#[derive(Clone, Debug, PartialEq)]
+pub struct InitialParticles {
+    pub pos: Vec<Vector>,
+    pub vel: Vec<Vector>,
+    pub kind: Vec<u32>,
+    /// The density of the still fluid: hydrostatic for a scheme that carries it.
+    pub rho: Vec<f32>,
+}
+
+/// The scheme of a case's `scheme.kind`.
+pub fn of_kind(kind: SchemeKind) -> Scheme {
+    match kind {
+        SchemeKind::Ono2007 => ono2007::SCHEME,
+        SchemeKind::DeltaSph => delta_sph::SCHEME,
+    }
 }

@@ -2,55 +2,51 @@
 //! free-surface reset, Monaghan's equation of state, the Newtonian stress with artificial
 //! viscosity, leap-frog.
 
-use super::Scheme;
-use crate::dim::Vector as Vec2;
+use super::{InitialParticles, Scheme};
 use crate::fields::{Array, StepState};
 use crate::fields::{
     Elem::{F32, Stress, U32, Vector},
-    Extent::{BatchColumns, BatchFaults, BatchWatched, Cells, CellsPlusOne, EnergySums, Particles, Watched},
+    Extent::{
+        BatchColumns, BatchFaults, BatchGauges, BatchWatched, Cells, CellsPlusOne, EnergySums, Gauges, Particles,
+        Watched,
+    },
     FieldDecl,
     Life::{self, BatchOut, Input, Step},
 };
+use crate::kernel::KernelKind;
 use crate::passes::{
-    cell_sort, density, force, gather, grid_count, grid_scan, grid_scatter, leapfrog, probes, surface_eos_strain,
+    cell_sort, density, flow, force, gather, gauges, grid_count, grid_scan, grid_scatter, leapfrog, probes,
+    surface_eos_strain,
 };
 use crate::schemes::recording::{Op, Recording};
-
-const fn field(
-    name: &'static str,
-    elem: crate::fields::Elem,
-    extent: crate::fields::Extent,
-    life: Life,
-    snapshot: bool,
-) -> FieldDecl {
-    FieldDecl { name, elem, extent, life, snapshot }
-}
 
 const STATE: Life = Life::Carried { checkpoint: true };
 
 /// The fields of the scheme. Carried: position, half-step velocity v_{n−½}, predicted velocity
 /// vₙ (viscous terms), kind, and the particle id (carried, not checkpointed: a checkpoint is by id).
 pub const FIELDS: &[FieldDecl] = &[
-    field("pos", Vector, Particles, STATE, true),
-    field("vel", Vector, Particles, STATE, false),
-    field("vpred", Vector, Particles, STATE, true),
-    field("kind", U32, Particles, STATE, true),
-    field("id", U32, Particles, Life::Carried { checkpoint: false }, false),
-    field("cell", U32, Particles, Step, false),
-    field("cell_count", U32, CellsPlusOne, Step, false),
-    field("cursor", U32, Cells, Step, false),
-    field("cell_start", U32, CellsPlusOne, Step, false),
-    field("sorted", U32, Particles, Step, false),
-    field("index_of_id", U32, Particles, Step, false),
-    field("rho_sum", F32, Particles, Step, false),
-    field("rho", F32, Particles, Step, true),
-    field("stress", Stress, Particles, Step, true),
-    field("acc", Vector, Particles, Step, false),
-    field("watched", U32, Watched, Input, false),
-    field("wall_p", F32, BatchWatched, BatchOut { cleared: false }, false),
-    field("columns", U32, BatchColumns, BatchOut { cleared: true }, false),
-    field("energy", F32, EnergySums, BatchOut { cleared: false }, false),
-    field("faults", U32, BatchFaults, BatchOut { cleared: true }, false),
+    FieldDecl::new("pos", Vector, Particles, STATE, true),
+    FieldDecl::new("vel", Vector, Particles, STATE, false),
+    FieldDecl::new("vpred", Vector, Particles, STATE, true),
+    FieldDecl::new("kind", U32, Particles, STATE, true),
+    FieldDecl::new("id", U32, Particles, Life::Carried { checkpoint: false }, false),
+    FieldDecl::new("cell", U32, Particles, Step, false),
+    FieldDecl::new("cell_count", U32, CellsPlusOne, Step, false),
+    FieldDecl::new("cursor", U32, Cells, Step, false),
+    FieldDecl::new("cell_start", U32, CellsPlusOne, Step, false),
+    FieldDecl::new("sorted", U32, Particles, Step, false),
+    FieldDecl::new("index_of_id", U32, Particles, Step, false),
+    FieldDecl::new("rho_sum", F32, Particles, Step, false),
+    FieldDecl::new("rho", F32, Particles, Step, true),
+    FieldDecl::new("stress", Stress, Particles, Step, true),
+    FieldDecl::new("acc", Vector, Particles, Step, false),
+    FieldDecl::new("watched", U32, Watched, Input, false),
+    FieldDecl::new("gauge_x", F32, Gauges, Input, false),
+    FieldDecl::new("wall_p", F32, BatchWatched, BatchOut { cleared: false }, false),
+    FieldDecl::new("columns", U32, BatchColumns, BatchOut { cleared: true }, false),
+    FieldDecl::new("energy", F32, EnergySums, BatchOut { cleared: false }, false),
+    FieldDecl::new("eta", F32, BatchGauges, BatchOut { cleared: false }, false),
+    FieldDecl::new("faults", U32, BatchFaults, BatchOut { cleared: true }, false),
 ];
 
 /// One step: leap-frog of the previous step; the counting sort into cells and the gather of the
@@ -71,18 +67,20 @@ pub const RECORDING: Recording = Recording {
         Op::Dispatch(&surface_eos_strain::PASS),
         Op::Dispatch(&force::PASS),
     ],
-    probe: &[Op::Dispatch(&probes::PASS)],
+    probe: &[Op::Dispatch(&probes::PASS), Op::Dispatch(&flow::PASS), Op::Dispatch(&gauges::GAUGES_CUBIC)],
 };
 
-/// Before the first step v_{−½} = v₀: the predicted velocity starts as the velocity.
-fn initial_state(pos: Vec<Vec2>, vel: Vec<Vec2>, kind: Vec<u32>) -> StepState {
+/// Before the first step v_{−½} = v₀: the predicted velocity starts as the velocity. (The
+/// summation density needs no initial density.)
+fn initial_state(init: &InitialParticles) -> StepState {
     let fields = vec![
-        ("pos", Array::Vector(pos)),
-        ("vel", Array::Vector(vel.clone())),
-        ("vpred", Array::Vector(vel)),
-        ("kind", Array::U32(kind)),
+        ("pos", Array::Vector(init.pos.clone())),
+        ("vel", Array::Vector(init.vel.clone())),
+        ("vpred", Array::Vector(init.vel.clone())),
+        ("kind", Array::U32(init.kind.clone())),
     ];
     StepState { fields }
 }
 
-pub const SCHEME: Scheme = Scheme { name: "ono2007", fields: FIELDS, recording: RECORDING, initial_state };
+pub const SCHEME: Scheme =
+    Scheme { name: "ono2007", kernel: KernelKind::CubicSpline, fields: FIELDS, recording: RECORDING, initial_state };

@@ -11,11 +11,11 @@ pub mod scan;
 
 use super::Start;
 use super::backend::{Backend, BatchFailure, ParticleSnapshot, snapshot_fields};
-use crate::dim::Vector;
 use crate::faults::Fault;
 use crate::fields::{Array, Sizes, StepState, index_of};
-use crate::params::{SimParams, StepUniform};
-use crate::passes::probes::{REDUCE, StepProbes};
+use crate::params::{Drive, SimParams, StepUniform};
+use crate::passes::flow::REDUCE;
+use crate::passes::probes::StepProbes;
 use crate::passes::{GpuForm, PassDef};
 use crate::schemes::Scheme;
 use crate::schemes::recording::Op;
@@ -40,26 +40,26 @@ pub const DEFAULT_WORKGROUP: u32 = 256;
 
 /// The sizes of a run's fields on the GPU.
 pub fn sizes(params: &SimParams, n: usize, batch: usize) -> Sizes {
-    Sizes {
-        particles: n as u64,
-        cells: params.grid().n_cells() as u64,
-        watched: params.n_watched as u64,
-        columns: params.n_columns as u64,
-        batch: batch as u64,
-        reduce: REDUCE as u64,
-        faults: FAULTS,
-    }
+    Sizes::of(params, n, batch)
 }
 
-/// Bytes of the probe outputs of one batch (what a batch reads back).
-fn probe_bytes(s: &Sizes) -> u64 {
-    4 * (s.watched + s.columns + FAULTS) * s.batch + 4 * (REDUCE as u64 + s.batch)
+/// The probe outputs a batch reads back, in this order, of those the scheme declares.
+const PROBE_OUTPUTS: [&str; 6] = ["wall_p", "columns", "energy", "eta", "wall_force", "faults"];
+
+/// The declared probe outputs of a scheme with their bytes for a batch of `s.batch` steps.
+fn probe_outputs(scheme: &Scheme, s: &Sizes) -> Vec<(&'static str, u64)> {
+    PROBE_OUTPUTS
+        .iter()
+        .filter_map(|n| scheme.fields.iter().find(|d| d.name == *n))
+        .map(|d| (d.name, s.len(d.extent) * d.elem.bytes()))
+        .collect()
 }
 
 /// The staging buffer's size: a batch's probes, or the largest field.
 fn staging_bytes(scheme: &Scheme, s: &Sizes) -> u64 {
     let largest = scheme.fields.iter().map(|d| s.len(d.extent) * d.elem.bytes()).max().unwrap_or(0);
-    (probe_bytes(s) + 64).max(largest + 16).max(64)
+    let probes: u64 = probe_outputs(scheme, s).iter().map(|(_, b)| b + 16).sum();
+    (probes + 64).max(largest + 16).max(64)
 }
 
 /// The bytes of GPU memory a run holds: field buffers (both copies of carried ones), the scan's
@@ -96,7 +96,7 @@ impl GpuEngine {
     /// Uploads the start's step state and prepares the scheme's recording for batches of up to
     /// `batch_cap` steps.
     pub fn new(ctx: GpuContext, start: &Start, batch_cap: usize, workgroup: u32) -> Self {
-        let Start { scheme, params, state, watched, steps } = *start;
+        let Start { scheme, params, state, inputs, steps } = *start;
         scheme.recording.check(scheme.fields).expect("a scheme's recording is consistent (tested)");
         let d = &ctx.device;
         let n = state.particles();
@@ -104,7 +104,8 @@ impl GpuEngine {
         let ids: Vec<u32> = (0..n as u32).collect();
         let mut init: Vec<(&str, &[u8])> = state.fields.iter().map(|(k, a)| (*k, a.bytes())).collect();
         init.extend([("id", bytemuck::cast_slice(&ids)), ("index_of_id", bytemuck::cast_slice(&ids))]);
-        init.push(("watched", bytemuck::cast_slice(watched)));
+        let inputs = inputs.arrays(&scheme);
+        init.extend(inputs.iter().map(|(k, a)| (*k, a.bytes())));
         let fields = FieldBuffers::new(d, scheme.fields, &sizes, &init);
         let params_buf = d.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("params"),
@@ -123,6 +124,7 @@ impl GpuEngine {
             particles: n as u32,
             cells: sizes.cells as u32,
             watched: params.n_watched,
+            gauges: params.n_gauges,
             reduce: REDUCE as u32,
             workgroup,
         };
@@ -248,12 +250,13 @@ impl GpuEngine {
         self.encode(enc, &prog.probe, offset, q);
     }
 
-    fn write_uniforms(&self, bodies: &[Vector]) {
-        let mut uniform = vec![0u8; STEP_STRIDE as usize * bodies.len()];
-        for (i, b) in bodies.iter().enumerate() {
+    fn write_uniforms(&self, drives: &[Drive]) {
+        let mut uniform = vec![0u8; STEP_STRIDE as usize * drives.len()];
+        let size = std::mem::size_of::<StepUniform>();
+        for (i, &d) in drives.iter().enumerate() {
             let global = self.computed + i as u64;
-            let s = StepUniform { body_x: b.x, body_y: b.y, first_step: (global == 1) as u32, slot: i as u32 };
-            uniform[i * STEP_STRIDE as usize..][..16].copy_from_slice(bytemuck::bytes_of(&s));
+            let s = StepUniform::new(d, global == 1, i as u32);
+            uniform[i * STEP_STRIDE as usize..][..size].copy_from_slice(bytemuck::bytes_of(&s));
         }
         self.ctx.queue.write_buffer(&self.steps_uniform, 0, &uniform);
     }
@@ -267,29 +270,25 @@ impl GpuEngine {
         }
     }
 
-    fn compute_batch(&mut self, bodies: &[Vector], out: &mut Vec<StepProbes>) -> Result<(), BatchFailure> {
-        let nb = bodies.len();
-        self.write_uniforms(bodies);
+    fn compute_batch(&mut self, drives: &[Drive], out: &mut Vec<StepProbes>) -> Result<(), BatchFailure> {
+        let nb = drives.len();
+        self.write_uniforms(drives);
         let mut enc = self.ctx.device.create_command_encoder(&Default::default());
         self.clear_batch_outputs(&mut enc);
         for i in 0..nb {
             self.encode_step(&mut enc, i, i > 0 || self.pending, i + 1 == nb);
         }
         let s = Sizes { batch: nb as u64, ..self.sizes };
-        let f = |name: &str, bytes: u64| (self.fields.get(name, 0), bytes);
-        let parts = [
-            f("wall_p", 4 * s.watched * s.batch),
-            f("columns", 4 * s.columns * s.batch),
-            f("energy", 4 * (REDUCE as u64 + s.batch)),
-            f("faults", 4 * FAULTS * s.batch),
-        ];
+        let outputs = probe_outputs(&self.scheme, &s);
+        let parts: Vec<_> = outputs.iter().map(|&(name, bytes)| (self.fields.get(name, 0), bytes)).collect();
         let d = read_back(&self.ctx, &self.staging, enc, &parts, self.timestamps.as_ref())
             .map_err(|detail| BatchFailure { index: 0, fault: Fault::Device, detail: Some(detail) })?;
         self.read_profile();
         self.computed += s.batch;
         self.parity = (self.parity + nb) % 2;
         self.pending = true;
-        decode_probes(&d, &s, out)
+        let named: Vec<(&str, &[u8])> = outputs.iter().zip(&d).map(|((n, _), b)| (*n, b.as_slice())).collect();
+        decode_probes(&named, &s, out)
     }
 
     fn read_profile(&mut self) {
@@ -344,8 +343,8 @@ impl GpuEngine {
 
     /// One step (slot 0 of the batch buffers) submitted op by op, with `seen(op, read)` after
     /// each, where `read(name)` reads a field as it is then (the per-dispatch twin test).
-    pub fn step_observed(&mut self, body: Vector, seen: &mut dyn FnMut(&Op, FieldReader)) -> Result<(), String> {
-        self.write_uniforms(&[body]);
+    pub fn step_observed(&mut self, drive: Drive, seen: &mut dyn FnMut(&Op, FieldReader)) -> Result<(), String> {
+        self.write_uniforms(&[drive]);
         let mut enc = self.ctx.device.create_command_encoder(&Default::default());
         self.clear_batch_outputs(&mut enc);
         self.ctx.queue.submit([enc.finish()]);
@@ -390,12 +389,17 @@ fn scan_for(device: &wgpu::Device, passes: &[Pass], fields: &FieldBuffers, n: u3
 
 /// The probes of each step of a batch, stopping at the first step with a fault (checked in the
 /// order the CPU engine meets them: grid, density band, accelerations).
-fn decode_probes(d: &[Vec<u8>], s: &Sizes, out: &mut Vec<StepProbes>) -> Result<(), BatchFailure> {
-    let (nw, nc) = (s.watched as usize, s.columns as usize);
-    let wall: Vec<f32> = bytemuck::pod_collect_to_vec(&d[0]);
-    let cols: Vec<u32> = bytemuck::pod_collect_to_vec(&d[1]);
-    let energy: Vec<f32> = bytemuck::pod_collect_to_vec(&d[2]);
-    let faults: Vec<u32> = bytemuck::pod_collect_to_vec(&d[3]);
+fn decode_probes(d: &[(&str, &[u8])], s: &Sizes, out: &mut Vec<StepProbes>) -> Result<(), BatchFailure> {
+    let (nw, nc, ng) = (s.watched as usize, s.columns as usize, s.gauges as usize);
+    let ns = crate::passes::wall_loads::SUMS;
+    let get = |name: &str| d.iter().find(|(n, _)| *n == name).map_or(&[][..], |(_, b)| *b);
+    let wall: Vec<f32> = bytemuck::pod_collect_to_vec(get("wall_p"));
+    let cols: Vec<u32> = bytemuck::pod_collect_to_vec(get("columns"));
+    let energy: Vec<f32> = bytemuck::pod_collect_to_vec(get("energy"));
+    let eta: Vec<f32> = bytemuck::pod_collect_to_vec(get("eta"));
+    let forces: Vec<f32> = bytemuck::pod_collect_to_vec(get("wall_force"));
+    let faults: Vec<u32> = bytemuck::pod_collect_to_vec(get("faults"));
+    let slot = |v: &[f32], k: usize, i: usize| if v.is_empty() { Vec::new() } else { v[i * k..(i + 1) * k].to_vec() };
     for i in 0..s.batch as usize {
         let e = &faults[i * FAULTS as usize..(i + 1) * FAULTS as usize];
         let fault = if e[0] != 0 {
@@ -414,6 +418,8 @@ fn decode_probes(d: &[Vec<u8>], s: &Sizes, out: &mut Vec<StepProbes>) -> Result<
             wall_pressure: wall[i * nw..(i + 1) * nw].to_vec(),
             column_top: cols[i * nc..(i + 1) * nc].iter().map(|&c| decode_order(c)).collect(),
             kinetic_energy: energy[REDUCE + i] as f64,
+            gauges: slot(&eta, ng, i),
+            wall_force: if forces.is_empty() { Vec::new() } else { slot(&forces[REDUCE * ns..], ns, i) },
         });
     }
     Ok(())
@@ -436,8 +442,8 @@ impl Backend for GpuEngine {
         format!("gpu: {}", self.adapter_name())
     }
 
-    fn compute_steps(&mut self, bodies: &[Vector], out: &mut Vec<StepProbes>) -> Result<(), BatchFailure> {
-        for chunk in bodies.chunks(self.sizes.batch as usize) {
+    fn compute_steps(&mut self, drives: &[Drive], out: &mut Vec<StepProbes>) -> Result<(), BatchFailure> {
+        for chunk in drives.chunks(self.sizes.batch as usize) {
             self.compute_batch(chunk, out)?;
         }
         Ok(())
@@ -451,7 +457,7 @@ impl Backend for GpuEngine {
         if !self.pending {
             return Ok(());
         }
-        let s = StepUniform { body_x: 0.0, body_y: 0.0, first_step: (self.computed == 1) as u32, slot: 0 };
+        let s = StepUniform::new(Drive::default(), self.computed == 1, 0);
         self.ctx.queue.write_buffer(&self.steps_uniform, 0, bytemuck::bytes_of(&s));
         let mut enc = self.ctx.device.create_command_encoder(&Default::default());
         self.encode(&mut enc, &self.programs[self.parity].advance, 0, None);

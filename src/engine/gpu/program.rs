@@ -15,6 +15,7 @@ pub struct Domains {
     pub particles: u32,
     pub cells: u32,
     pub watched: u32,
+    pub gauges: u32,
     pub reduce: u32,
     pub workgroup: u32,
 }
@@ -25,6 +26,7 @@ impl Domains {
             Domain::Particles => self.particles,
             Domain::Cells => self.cells,
             Domain::Watched => self.watched,
+            Domain::Gauges => self.gauges,
             Domain::Reduce => self.reduce,
             Domain::Single => return 1,
         };

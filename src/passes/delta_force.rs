@@ -1,0 +1,115 @@
+//! Twin of `delta_force.wgsl`: the δ-SPH momentum and continuity equations in one neighbour
+//! loop (docs/delta-sph.md). For a fluid particle i, over all neighbours j (x_ij = xᵢ − xⱼ,
+//! ∇ᵢWᵢⱼ = g x_ij with the Wendland kernel):
+//!
+//!   aᵢ   = −Σⱼ m (pᵢ/ρᵢ² + pⱼ/ρⱼ² + Πᵢⱼ) ∇ᵢWᵢⱼ + f
+//!   dρᵢ/dt = Σⱼ m vᵢⱼ·∇ᵢWᵢⱼ + δ h c₀ Σ_fluid j 2 (ρⱼ − ρᵢ − ρᴴⱼᵢ) (xⱼᵢ·∇ᵢWᵢⱼ / r²) m/ρⱼ
+//!
+//! (less the settling damping c vᵢ while the case settles), with Monaghan's Π = −α h c₀ (vᵢⱼ·xᵢⱼ) / ((r² + 0.01 h²) ρ̄ᵢⱼ) for approaching pairs, the
+//! walls at rest (v = 0) with their extrapolated pressure and density (`wall_pressure`), and the
+//! density diffusion of Fourtakas et al. (2019), which leaves the hydrostatic density difference
+//! ρᴴⱼᵢ = (ρ0/c₀²) f·(xⱼ − xᵢ) of the body force f alone, so that a still tank stays still.
+//!
+//! For a wall particle w the same pair terms over its fluid neighbours give the force the fluid
+//! exerts on it, divided by the particle mass: equal and opposite to what the wall does to the
+//! fluid, pair by pair (the wall load probe of `wall_loads`).
+
+use super::neighbours::{GridFeed, Neighbours, for_each_particle2};
+use super::{Domain, GpuForm, PassDef, TwinArgs, entry, read, write};
+use crate::dim::{Vector, vector};
+use crate::faults::{self, Fault};
+use crate::kernel::Wendland;
+use crate::params::{KIND_FLUID, SimParams};
+
+pub const PASS: PassDef = PassDef {
+    name: "delta_force",
+    wgsl: include_str!("delta_force.wgsl"),
+    defines: "",
+    bindings: &[
+        read("cell_start"),
+        read("pos"),
+        read("vpred"),
+        read("kind"),
+        read("rho"),
+        read("press"),
+        write("acc"),
+        write("drho"),
+        read("id"),
+        write("faults"),
+    ],
+    entries: &[entry("delta_force", Domain::Particles)],
+    form: GpuForm::Particle,
+    twin,
+};
+
+#[derive(Clone, Copy)]
+struct Inputs<'a> {
+    p: &'a SimParams,
+    pos: &'a [Vector],
+    vpred: &'a [Vector],
+    kind: &'a [u32],
+    rho: &'a [f32],
+    press: &'a [f32],
+    body: Vector,
+    damping: f32,
+}
+
+fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
+    let mut acc = a.arrays.take::<Vector>("acc");
+    let mut drho = a.arrays.take::<f32>("drho");
+    let arr = &*a.arrays;
+    let x = Inputs {
+        p: a.params,
+        pos: arr.get("pos"),
+        vpred: arr.get("vpred"),
+        kind: arr.get("kind"),
+        rho: arr.get("rho"),
+        press: arr.get("press"),
+        body: vector(a.step.body_x, a.step.body_y),
+        damping: a.step.damping,
+    };
+    let grid = GridFeed::<Wendland>::with_kernel(x.p, arr.get("cell_start"), x.pos);
+    for_each_particle2(&mut acc, &mut drho, grid, |i, near| particle(&x, near, i));
+    let fault = faults::acceleration_fault(arr.get("id"), x.kind, &acc);
+    a.arrays.put("acc", acc);
+    a.arrays.put("drho", drho);
+    fault.map_or(Ok(()), Err)
+}
+
+/// Monaghan's Π of an approaching pair (twin of `viscosity_pi`).
+#[inline(always)]
+fn viscosity_pi(p: &SimParams, vdotx: f32, r2: f32, rho_i: f32, rho_j: f32) -> f32 {
+    if vdotx < 0.0 { -p.av_hc0 * vdotx / ((r2 + p.eta2) * (0.5 * (rho_i + rho_j))) } else { 0.0 }
+}
+
+#[inline(always)]
+fn particle(x: &Inputs, near: &mut impl Neighbours, i: usize) -> (Vector, f32) {
+    let p = x.p;
+    let (xi, vi, rho_i) = (x.pos[i], x.vpred[i], x.rho[i]);
+    let fluid_i = x.kind[i] == KIND_FLUID;
+    let p_i = x.press[i] / (rho_i * rho_i);
+    let (mut ax, mut ay, mut dr) = (0.0f32, 0.0f32, 0.0f32);
+    near.visit(i, xi, |q| {
+        let fluid_j = x.kind[q.j] == KIND_FLUID;
+        if !fluid_i && !fluid_j {
+            return;
+        }
+        let (d, g, rho_j, vj) = (q.d, q.g, x.rho[q.j], x.vpred[q.j]);
+        let vdotx = (vi.x - vj.x) * d.x + (vi.y - vj.y) * d.y;
+        let c = p.mass * (p_i + x.press[q.j] / (rho_j * rho_j) + viscosity_pi(p, vdotx, q.r2, rho_i, rho_j)) * g;
+        ax -= c * d.x;
+        ay -= c * d.y;
+        if fluid_i {
+            dr += p.mass * g * vdotx;
+            if fluid_j {
+                let rho_h = -(p.rho0 * p.inv_c0_sq) * (x.body.x * d.x + x.body.y * d.y);
+                dr -= p.delta_hc0 * (2.0 * (rho_j - rho_i - rho_h)) * g * (p.mass / rho_j);
+            }
+        }
+    });
+    if fluid_i {
+        (vector((ax + x.body.x) - x.damping * vi.x, (ay + x.body.y) - x.damping * vi.y), dr)
+    } else {
+        (vector(ax, ay), 0.0)
+    }
+}

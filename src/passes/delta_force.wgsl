@@ -1,0 +1,82 @@
+// Twin of src/passes/delta_force.rs: the δ-SPH momentum and continuity equations in one
+// neighbour loop. Fluid i: acceleration (symmetric pressure gradient, artificial viscosity, the
+// step's body force) and dρ/dt (continuity plus the density diffusion, fluid pairs only). Wall i:
+// the force its fluid neighbours exert on it, per unit particle mass (the wall load probe).
+#import params
+#import wendland
+#import neighbours
+#import faults
+
+@group(0) @binding(2) var<storage, read> cell_start: array<u32>;
+@group(0) @binding(3) var<storage, read> pos: array<Vector>;
+@group(0) @binding(4) var<storage, read> vpred: array<Vector>;
+@group(0) @binding(5) var<storage, read> kind: array<u32>;
+@group(0) @binding(6) var<storage, read> rho: array<f32>;
+@group(0) @binding(7) var<storage, read> press: array<f32>;
+@group(0) @binding(8) var<storage, read_write> acc: array<Vector>;
+@group(0) @binding(9) var<storage, read_write> drho: array<f32>;
+@group(0) @binding(10) var<storage, read> id: array<u32>;
+@group(0) @binding(11) var<storage, read_write> faults: array<atomic<u32>>;
+
+// Monaghan's Π for an approaching pair, Π = −α h c₀ (v·x) / ((r² + 0.01 h²) ρ̄).
+fn viscosity_pi(vdotx: f32, r2: f32, rho_i: f32, rho_j: f32) -> f32 {
+    if (vdotx < 0.0) {
+        return -P.av_hc0 * vdotx / ((r2 + P.eta2) * (0.5 * (rho_i + rho_j)));
+    }
+    return 0.0;
+}
+
+@compute @workgroup_size(WORKGROUP)
+fn delta_force(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i >= P.n_particles) {
+        return;
+    }
+    let xi = pos[i];
+    let vi = vpred[i];
+    let rho_i = rho[i];
+    let fluid_i = kind[i] == KIND_FLUID;
+    let p_i = press[i] / (rho_i * rho_i);
+    var ax = 0.0;
+    var ay = 0.0;
+    var dr = 0.0;
+    var walk = walk_from(xi);
+    while (walk_next(&walk)) {
+        let j = walk.j;
+        let fluid_j = kind[j] == KIND_FLUID;
+        if (!fluid_i && !fluid_j) {
+            continue;
+        }
+        let d = xi - pos[j];
+        let r2 = norm2(d);
+        if (r2 < P.support2) {
+            let g = wendland_grad_w_over_r(sqrt(r2));
+            let rho_j = rho[j];
+            let vj = vpred[j];
+            let vdotx = (vi.x - vj.x) * d.x + (vi.y - vj.y) * d.y;
+            let c = P.mass * (p_i + press[j] / (rho_j * rho_j) + viscosity_pi(vdotx, r2, rho_i, rho_j)) * g;
+            ax -= c * d.x;
+            ay -= c * d.y;
+            if (fluid_i) {
+                dr += P.mass * g * vdotx;
+                if (fluid_j) {
+                    // ρᴴ_j − ρᴴ_i of the hydrostatic field of the body force (Fourtakas et al.).
+                    let rho_h = -(P.rho0 * P.inv_c0_sq) * (S.body_x * d.x + S.body_y * d.y);
+                    dr -= P.delta_hc0 * (2.0 * (rho_j - rho_i - rho_h)) * g * (P.mass / rho_j);
+                }
+            }
+        }
+    }
+    var a = Vector(ax, ay);
+    var rate = 0.0;
+    if (fluid_i) {
+        a = Vector((ax + S.body_x) - S.damping * vi.x, (ay + S.body_y) - S.damping * vi.y);
+        rate = dr;
+        // Blow-up detection (twin: faults (src/faults.rs)::acceleration_fault).
+        if (not_finite(a.x) || not_finite(a.y)) {
+            atomicMax(&faults[S.slot * FAULTS + FAULT_NONFINITE], id[i] + 1u);
+        }
+    }
+    acc[i] = a;
+    drho[i] = rate;
+}

@@ -1,0 +1,31 @@
+//! Twin of `density_step.wgsl` (δ-SPH, advance phase beside `leapfrog`): the carried density of
+//! the fluid, ρ_{n+1} = ρ_n + dt (dρ/dt)_n. Wall densities are not integrated: `wall_pressure`
+//! sets them every step.
+
+use super::{Domain, GpuForm, PassDef, TwinArgs, entry, read, write};
+use crate::faults::Fault;
+use crate::params::KIND_FLUID;
+use rayon::prelude::*;
+
+pub const PASS: PassDef = PassDef {
+    name: "density_step",
+    wgsl: include_str!("density_step.wgsl"),
+    defines: "",
+    bindings: &[read("kind"), read("drho"), write("rho")],
+    entries: &[entry("density_step", Domain::Particles)],
+    form: GpuForm::Particle,
+    twin,
+};
+
+fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
+    let mut rho = a.arrays.take::<f32>("rho");
+    let (kind, drho): (&[u32], &[f32]) = (a.arrays.get("kind"), a.arrays.get("drho"));
+    let dt = a.params.dt;
+    rho.par_iter_mut().zip(kind).zip(drho).for_each(|((r, &k), &rate)| {
+        if k == KIND_FLUID {
+            *r += dt * rate;
+        }
+    });
+    a.arrays.put("rho", rho);
+    Ok(())
+}

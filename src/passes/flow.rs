@@ -1,0 +1,80 @@
+//! Twin of `flow.wgsl`: the per-step flow measurements both schemes record.
+//!
+//! - The highest fluid particle in each surface column (columns of `column_width` across the
+//!   tank, the first and last being the strips next to the walls).
+//! - The kinetic energy ½ m Σ |vₙ|² of the fluid, with vₙ the predicted velocity, summed in the
+//!   order of the shader: REDUCE strided partial sums, then their sum in order.
+
+use super::{Domain, GpuForm, PassDef, TwinArgs, entry, read, write};
+use crate::dim::Vector;
+use crate::faults::Fault;
+use crate::params::{KIND_FLUID, SimParams};
+
+pub const PASS: PassDef = PassDef {
+    name: "flow",
+    wgsl: include_str!("flow.wgsl"),
+    defines: "",
+    bindings: &[read("pos"), read("vpred"), read("kind"), write("columns"), write("energy")],
+    entries: &[
+        entry("probe_columns", Domain::Particles),
+        entry("probe_energy_partials", Domain::Reduce),
+        entry("probe_energy_total", Domain::Single),
+    ],
+    form: GpuForm::Particle,
+    twin,
+};
+
+/// Partial sums of the fixed-order reductions (`probe_energy_partials`, the wall forces).
+pub const REDUCE: usize = 256;
+
+fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
+    let r = &*a.arrays;
+    let (pos, vpred, kind) = (r.get("pos"), r.get("vpred"), r.get("kind"));
+    column_tops(a.params, pos, kind, &mut a.probes.column_top);
+    a.probes.kinetic_energy = kinetic_energy(a.params, vpred, kind) as f64;
+    Ok(())
+}
+
+/// The highest fluid particle of each surface column (−∞: empty).
+fn column_tops(p: &SimParams, pos: &[Vector], kind: &[u32], out: &mut Vec<f32>) {
+    out.clear();
+    out.resize(p.n_columns as usize, f32::NEG_INFINITY);
+    for (x, &k) in pos.iter().zip(kind) {
+        if k != KIND_FLUID {
+            continue;
+        }
+        let c = ((x.x * p.inv_column_width).floor().max(0.0) as u32).min(p.n_columns - 1) as usize;
+        if x.y > out[c] {
+            out[c] = x.y;
+        }
+    }
+}
+
+/// The REDUCE strided partial sums of |v|² over the fluid (twin of `probe_energy_partials`).
+pub fn kinetic_energy_partials(vpred: &[Vector], kind: &[u32]) -> [f32; REDUCE] {
+    let mut partial = [0.0f32; REDUCE];
+    for (t, s) in partial.iter_mut().enumerate() {
+        // x and y apart, as the shader does (see probes.wgsl).
+        let (mut sx, mut sy) = (0.0f32, 0.0f32);
+        let mut i = t;
+        while i < vpred.len() {
+            if kind[i] == KIND_FLUID {
+                let (vx, vy) = (vpred[i].x, vpred[i].y);
+                sx += vx * vx;
+                sy += vy * vy;
+            }
+            i += REDUCE;
+        }
+        *s = sx + sy;
+    }
+    partial
+}
+
+/// ½ m Σ |v|² over the fluid in the shader's order (twin of `probe_energy_total`).
+pub fn kinetic_energy(p: &SimParams, vpred: &[Vector], kind: &[u32]) -> f32 {
+    let mut s = 0.0f32;
+    for x in kinetic_energy_partials(vpred, kind) {
+        s += x;
+    }
+    0.5 * p.mass * s
+}

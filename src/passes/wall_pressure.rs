@@ -1,0 +1,85 @@
+//! Twin of `wall_pressure.wgsl` (δ-SPH): the pressure of every particle. Fluid: the linear
+//! equation of state p = c₀² (ρ − ρ0). Wall: the pressure extrapolated from the fluid including
+//! the body force of the tank frame (Adami, Hu & Adams 2012; `adami.wgsl`),
+//!
+//!   p_w = [Σ_f p_f W_wf + f · Σ_f ρ_f (x_w − x_f) W_wf] / Σ_f W_wf,
+//!
+//! and the density of that pressure, ρ_w = ρ0 + p_w / c₀², which the momentum and continuity
+//! equations use for the wall's side of a pair. Roof and baffles are walls like any other.
+
+use super::neighbours::{GridFeed, Neighbours, for_each_particle};
+use super::{Domain, GpuForm, PassDef, TwinArgs, entry, read, write};
+use crate::dim::Vector;
+use crate::faults::{self, Fault};
+use crate::kernel::Wendland;
+use crate::params::{KIND_FLUID, SimParams};
+use rayon::prelude::*;
+
+pub const PASS: PassDef = PassDef {
+    name: "wall_pressure",
+    wgsl: include_str!("wall_pressure.wgsl"),
+    defines: "",
+    bindings: &[
+        read("cell_start"),
+        read("pos"),
+        read("kind"),
+        write("rho"),
+        write("press"),
+        read("id"),
+        write("faults"),
+    ],
+    entries: &[entry("wall_pressure", Domain::Particles)],
+    form: GpuForm::Particle,
+    twin,
+};
+
+fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
+    let mut press = a.arrays.take::<f32>("press");
+    let mut rho = a.arrays.take::<f32>("rho");
+    let arr = &*a.arrays;
+    let (pos, kind): (&[Vector], &[u32]) = (arr.get("pos"), arr.get("kind"));
+    let body = crate::dim::vector(a.step.body_x, a.step.body_y);
+    let p = a.params;
+    let grid = GridFeed::<Wendland>::with_kernel(p, arr.get("cell_start"), pos);
+    for_each_particle(&mut press, grid, |i, near| {
+        if kind[i] == KIND_FLUID {
+            p.c0_sq * (rho[i] - p.rho0)
+        } else {
+            extrapolated_pressure(p, near, kind, &rho, pos[i], body).max(0.0)
+        }
+    });
+    rho.par_iter_mut().zip(&press).zip(kind).for_each(|((r, &pw), &k)| {
+        if k != KIND_FLUID {
+            *r = p.rho0 + pw * p.inv_c0_sq;
+        }
+    });
+    let fault = faults::density_fault(p, arr.get("id"), &rho);
+    a.arrays.put("press", press);
+    a.arrays.put("rho", rho);
+    fault.map_or(Ok(()), Err)
+}
+
+/// The pressure extrapolated from the fluid to `x` with body force `body` (twin of
+/// `extrapolated_pressure` in adami.wgsl); 0 with no fluid in the support.
+#[inline(always)]
+pub fn extrapolated_pressure(
+    p: &SimParams,
+    near: &mut impl Neighbours,
+    kind: &[u32],
+    rho: &[f32],
+    x: Vector,
+    body: Vector,
+) -> f32 {
+    let (mut sp, mut sw, mut srx, mut sry) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
+    near.visit(usize::MAX, x, |q| {
+        if kind[q.j] != KIND_FLUID {
+            return;
+        }
+        let rho_j = rho[q.j];
+        sp += p.c0_sq * (rho_j - p.rho0) * q.w;
+        sw += q.w;
+        srx += rho_j * q.d.x * q.w;
+        sry += rho_j * q.d.y * q.w;
+    });
+    if sw > 0.0 { ((sp + body.x * srx) + body.y * sry) / sw } else { 0.0 }
+}
