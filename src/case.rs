@@ -1006,7 +1006,8 @@ impl Case {
     /// The resolved time step. `"cfl"`: the acoustic limit cfl · h / c₀; for δ-SPH also the
     /// viscous limit 0.125 h² / ν and the body-force limit 0.25 √(h / |f|max) (gravity plus the
     /// sinusoid's peak; a record's peak is not known before it is read, and is far below the
-    /// acoustic limit at any practical resolution: docs/delta-sph.md).
+    /// acoustic limit at any practical resolution: docs/delta-sph.md), and for δ-SPH rounded
+    /// down to divide `output.timeseries_interval`.
     pub fn dt(&self) -> f64 {
         match self.time.dt {
             TimeStep::Fixed(dt) => dt,
@@ -1025,7 +1026,15 @@ impl Case {
                     _ => 0.0,
                 };
                 let force = 0.25 * (h / (self.gravity + peak.abs())).sqrt();
-                acoustic.min(viscous).min(force)
+                // The largest step within the limits that divides the output interval, so that
+                // rows fall on whole steps.
+                let limit = acoustic.min(viscous).min(force);
+                let interval = self.output.timeseries_interval;
+                if interval.is_finite() && interval > 0.0 {
+                    interval / (interval / limit).ceil().max(1.0)
+                } else {
+                    limit
+                }
             }
         }
     }

@@ -153,6 +153,13 @@ pub fn compare(dirs: &[PathBuf], out: &Path) -> Result<PathBuf, String> {
 /// compare.md: per run, the peaks of each forcing period against linear theory.
 fn markdown(runs: &[RunSeries]) -> String {
     let mut md = String::from("# Comparison\n\n");
+    md.push_str(&period_table(runs));
+    md
+}
+
+/// The per-period table of `runs` (also in each run's report), with its legend.
+pub fn period_table(runs: &[RunSeries]) -> String {
+    let mut md = String::new();
     let _ = writeln!(
         md,
         "Wave height: the gauge half a spacing inside the left wall, from the fill level. Load: the force on \
@@ -180,6 +187,5 @@ fn markdown(runs: &[RunSeries]) -> String {
             );
         }
     }
-    md.push_str("\n![wave height](compare_wave_height.png)\n\n![wall load](compare_wall_load.png)\n");
     md
 }

@@ -29,6 +29,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 const BLUE: RGBColor = RGBColor(30, 90, 200);
+const BLACK: RGBColor = RGBColor(20, 20, 20);
 const RED: RGBColor = RGBColor(210, 40, 40);
 const GREEN: RGBColor = RGBColor(20, 150, 60);
 
@@ -362,6 +363,9 @@ fn sloshing(r: &mut Report, shaken: &[(f64, (u64, Vec<SnapRow>))], scale: &Colou
     for (k, w) in per_period(&wave, ts, period, periods).iter().enumerate() {
         let _ = writeln!(r.md, "| {} | {:.4} | {:.4} | {:.3} | {:.4} |", k + 1, w.0, w.1, w.0 / w.1, w.4);
     }
+    let _ = writeln!(r.md, "\n## Wave gauge and wall load at the left wall per forcing period\n");
+    let own = crate::compare::RunSeries::load(r.dir)?;
+    r.md.push_str(&crate::compare::period_table(&[own]));
     Ok(())
 }
 
@@ -477,6 +481,15 @@ fn wall_loads(r: &mut Report, lin: &[crate::theory::linear::LinearState], caveat
             &fig,
             &[
                 Line { label: "SPH", points: r.rows.iter().map(|x| (x.t, sel(x).0)).collect(), color: BLUE },
+                Line {
+                    label: "SPH, force on the wall's particles",
+                    points: r
+                        .rows
+                        .iter()
+                        .filter_map(|x| Some((x.t, if left { x.particle_force_left } else { x.particle_force_right }?)))
+                        .collect(),
+                    color: BLACK,
+                },
                 Line {
                     label: "Housner (θ from SPH)",
                     points: r.rows.iter().map(|x| (x.t, sel(x).1)).collect(),

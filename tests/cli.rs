@@ -103,6 +103,13 @@ fn bad_cases_are_refused_with_the_field_named() {
         ("unknown scheme", p.replace("kind = \"ono2007\"", "kind = \"sph2000\""), "scheme.kind"),
         ("gamma not allowed", p.replace("gamma = 7", "gamma = 0"), "scheme.gamma"),
         (
+            "settling damping with the paper's scheme",
+            p.replace("settling = 2.0 ", "settling = 2.0\nsettling_damping = 5.0 "),
+            "time.settling_damping",
+        ),
+        ("delta out of range", p.replace("gamma = 7", "gamma = 7\ndelta = 2.0"), "scheme.delta"),
+        ("a gauge outside the tank", p.replace("wave_strip = 2 ", "wave_strip = 2\ngauges = [1.5] "), "output.gauges"),
+        (
             "beta out of range",
             p.replace("free_surface_beta = 0.95", "free_surface_beta = 1.5"),
             "scheme.free_surface_beta",

@@ -409,16 +409,22 @@ fn llvmpipe_gl_runs_and_matches_the_cpu() {
 }
 
 /// The baffled tank and the dam break (baffles, fluid blocks, a non-paper tank) on the GPU give
-/// the CPU's bits too.
+/// the CPU's bits too, with δ-SPH (their scheme) and with the paper's.
 #[test]
 fn baffled_tank_and_dam_break_gpu_equals_cpu() {
     gpu_test(|| {
         let _ = device();
-        for (file, text) in [
-            ("baffled-tank", include_str!("../cases/baffled-tank.toml")),
-            ("dam-break", include_str!("../cases/dam-break.toml")),
+        // Each with its own scheme (δ-SPH) and with the paper's.
+        let paper = ["scheme.kind=\"ono2007\"", "scheme.h_over_dx=1.3", "time.settling_damping=0"];
+        for (file, text, extra) in [
+            ("baffled-tank", include_str!("../cases/baffled-tank.toml"), &[][..]),
+            ("dam-break", include_str!("../cases/dam-break.toml"), &[][..]),
+            ("baffled-tank, ono2007", include_str!("../cases/baffled-tank.toml"), &paper[..]),
+            ("dam-break, ono2007", include_str!("../cases/dam-break.toml"), &paper[..]),
         ] {
-            let case = Case::from_text(file, text, &["time.settling=0.02".into()]).unwrap().case;
+            let mut o = vec!["time.settling=0.02".to_string()];
+            o.extend(extra.iter().map(|s| s.to_string()));
+            let case = Case::from_text(file, text, &o).unwrap().case;
             let gpu = gpu_choice();
             let run = |choice: &BackendChoice| {
                 let mut sim = Simulation::new(&case, choice).unwrap();

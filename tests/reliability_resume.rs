@@ -31,9 +31,9 @@ fn resume_refuses_an_override_that_changes_a_cfl_dt() {
         .spawn()
         .unwrap();
     interrupt_after_rows(child, &o, 5, "-INT");
-    refused_unchanged(&o, &["--set", "scheme.b=4.0e5"], "time step");
+    refused_unchanged(&o, &["--set", "scheme.sound_speed=40"], "time step");
     let dt = summary(&o)["resolved"]["dt"].as_f64().unwrap();
-    let out = resume(&o, &["--set", "scheme.b=4.0e5", "--set", &format!("time.dt={dt}")]);
+    let out = resume(&o, &["--set", "scheme.sound_speed=40", "--set", &format!("time.dt={dt}")]);
     assert!(out.status.success(), "{}", stderr(&out));
     // The time axis never goes back.
     let ts = fs::read_to_string(o.join("timeseries.csv")).unwrap();

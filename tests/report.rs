@@ -145,3 +145,55 @@ fn dam_break_report_gives_the_front_against_time_and_the_collapse() {
     assert!(table[3][2] > table[0][2] + 0.2, "{table:?}");
     assert!(table[3][2] - 0.3 <= 2.0 * (9.81f64 * 0.6).sqrt() * table[3][0], "{table:?}");
 }
+
+/// `sloshsph compare` on short runs of both schemes on the paper's tank: the two figures and
+/// compare.md with one row per run and forcing period, the ratios recomputing from the peaks.
+#[test]
+fn compare_overlays_both_schemes_against_linear_theory() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |case: &str, out: &Path| {
+        let st = Command::new(env!("CARGO_BIN_EXE_sloshsph"))
+            .args(["run", case, "--backend", "cpu", "--quiet", "--out"])
+            .arg(out)
+            .args(["--set", "particles.spacing=0.05", "--set", "time.settling=0.5", "--set", "time.end=1.75"])
+            .args(["--set", "output.snapshot_interval=0"])
+            .status()
+            .unwrap();
+        assert!(st.success(), "{case}");
+    };
+    let (a, b) = (dir.path().join("paper"), dir.path().join("delta"));
+    run("cases/ono2007-sloshing.toml", &a);
+    let damping = "time.settling_damping=5";
+    let st = Command::new(env!("CARGO_BIN_EXE_sloshsph"))
+        .args(["run", "cases/paper-tank-delta-sph.toml", "--backend", "cpu", "--quiet", "--out"])
+        .arg(&b)
+        .args(["--set", "particles.spacing=0.05", "--set", "time.settling=0.5", "--set", "time.end=1.75"])
+        .args(["--set", "output.snapshot_interval=0", "--set", damping])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let out = dir.path().join("cmp");
+    let st =
+        Command::new(env!("CARGO_BIN_EXE_sloshsph")).arg("compare").arg(&a).arg(&b).arg("--out").arg(&out).status();
+    assert!(st.unwrap().success());
+    for f in ["compare_wave_height.png", "compare_wall_load.png", "compare.md"] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    let md = std::fs::read_to_string(out.join("compare.md")).unwrap();
+    let rows: Vec<Vec<&str>> = md
+        .lines()
+        .filter(|l| l.starts_with("| ") && l.contains("| 1 |"))
+        .map(|l| l.split('|').map(str::trim).collect())
+        .collect();
+    assert_eq!(rows.len(), 2, "one first-period row per run: {md}");
+    assert!(rows[0][1].contains("ono2007") && rows[1][1].contains("delta-sph"), "{md}");
+    for r in &rows {
+        let (sph, lin, ratio): (f64, f64, f64) = (r[4].parse().unwrap(), r[5].parse().unwrap(), r[6].parse().unwrap());
+        assert!((sph / lin - ratio).abs() < 2e-3, "{r:?}");
+    }
+    // A missing run directory is refused (exit 2), naming it.
+    let o =
+        Command::new(env!("CARGO_BIN_EXE_sloshsph")).arg("compare").arg(dir.path().join("nosuch")).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("nosuch"));
+}

@@ -5,7 +5,9 @@
 //!   aᵢ   = −Σⱼ m (pᵢ/ρᵢ² + pⱼ/ρⱼ² + Πᵢⱼ) ∇ᵢWᵢⱼ + f
 //!   dρᵢ/dt = Σⱼ m vᵢⱼ·∇ᵢWᵢⱼ + δ h c₀ Σ_fluid j 2 (ρⱼ − ρᵢ − ρᴴⱼᵢ) (xⱼᵢ·∇ᵢWᵢⱼ / r²) m/ρⱼ
 //!
-//! (less the settling damping c vᵢ while the case settles), with Monaghan's Π = −α h c₀ (vᵢⱼ·xᵢⱼ) / ((r² + 0.01 h²) ρ̄ᵢⱼ) for approaching pairs, the
+//! (less the settling damping c vᵢ while the case settles); where a pair has a wall on either
+//! side, the fluid's pressure enters as max(p, 0) (walls push, never pull: a free-surface
+//! particle's small negative pressure would draw it into the wall); with Monaghan's Π = −α h c₀ (vᵢⱼ·xᵢⱼ) / ((r² + 0.01 h²) ρ̄ᵢⱼ) for approaching pairs, the
 //! walls at rest (v = 0) with their extrapolated pressure and density (`wall_pressure`), and the
 //! density diffusion of Fourtakas et al. (2019), which leaves the hydrostatic density difference
 //! ρᴴⱼᵢ = (ρ0/c₀²) f·(xⱼ − xᵢ) of the body force f alone, so that a still tank stays still.
@@ -88,6 +90,7 @@ fn particle(x: &Inputs, near: &mut impl Neighbours, i: usize) -> (Vector, f32) {
     let (xi, vi, rho_i) = (x.pos[i], x.vpred[i], x.rho[i]);
     let fluid_i = x.kind[i] == KIND_FLUID;
     let p_i = x.press[i] / (rho_i * rho_i);
+    let p_i_push = x.press[i].max(0.0) / (rho_i * rho_i);
     let (mut ax, mut ay, mut dr) = (0.0f32, 0.0f32, 0.0f32);
     near.visit(i, xi, |q| {
         let fluid_j = x.kind[q.j] == KIND_FLUID;
@@ -96,7 +99,12 @@ fn particle(x: &Inputs, near: &mut impl Neighbours, i: usize) -> (Vector, f32) {
         }
         let (d, g, rho_j, vj) = (q.d, q.g, x.rho[q.j], x.vpred[q.j]);
         let vdotx = (vi.x - vj.x) * d.x + (vi.y - vj.y) * d.y;
-        let c = p.mass * (p_i + x.press[q.j] / (rho_j * rho_j) + viscosity_pi(p, vdotx, q.r2, rho_i, rho_j)) * g;
+        let pp = if fluid_i && fluid_j {
+            p_i + x.press[q.j] / (rho_j * rho_j)
+        } else {
+            p_i_push + x.press[q.j].max(0.0) / (rho_j * rho_j)
+        };
+        let c = p.mass * (pp + viscosity_pi(p, vdotx, q.r2, rho_i, rho_j)) * g;
         ax -= c * d.x;
         ay -= c * d.y;
         if fluid_i {

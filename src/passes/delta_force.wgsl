@@ -37,6 +37,10 @@ fn delta_force(@builtin(global_invocation_id) gid: vec3<u32>) {
     let rho_i = rho[i];
     let fluid_i = kind[i] == KIND_FLUID;
     let p_i = press[i] / (rho_i * rho_i);
+    // With a wall on either side of a pair, the fluid's pressure counts only where it pushes:
+    // walls push, never pull (a free-surface particle's small negative pressure would draw it
+    // into the wall).
+    let p_i_push = max(press[i], 0.0) / (rho_i * rho_i);
     var ax = 0.0;
     var ay = 0.0;
     var dr = 0.0;
@@ -54,7 +58,13 @@ fn delta_force(@builtin(global_invocation_id) gid: vec3<u32>) {
             let rho_j = rho[j];
             let vj = vpred[j];
             let vdotx = (vi.x - vj.x) * d.x + (vi.y - vj.y) * d.y;
-            let c = P.mass * (p_i + press[j] / (rho_j * rho_j) + viscosity_pi(vdotx, r2, rho_i, rho_j)) * g;
+            var pp = 0.0;
+            if (fluid_i && fluid_j) {
+                pp = p_i + press[j] / (rho_j * rho_j);
+            } else {
+                pp = p_i_push + max(press[j], 0.0) / (rho_j * rho_j);
+            }
+            let c = P.mass * (pp + viscosity_pi(vdotx, r2, rho_i, rho_j)) * g;
             ax -= c * d.x;
             ay -= c * d.y;
             if (fluid_i) {

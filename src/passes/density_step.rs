@@ -1,6 +1,8 @@
 //! Twin of `density_step.wgsl` (δ-SPH, advance phase beside `leapfrog`): the carried density of
-//! the fluid, ρ_{n+1} = ρ_n + dt (dρ/dt)_n. Wall densities are not integrated: `wall_pressure`
-//! sets them every step.
+//! the fluid, ρ_{n+1} = ρ_n + dt (dρ/dt)_n. With `scheme.negative_pressure = "clamp"` (the
+//! default) the density is kept at least ρ0, so the pressure c₀² (ρ − ρ0) is never a tension: a
+//! spreading jet or a separating free surface expands without pulling (docs/delta-sph.md). Wall
+//! densities are not integrated: `wall_pressure` sets them every step.
 
 use super::{Domain, GpuForm, PassDef, TwinArgs, entry, read, write};
 use crate::faults::Fault;
@@ -20,10 +22,11 @@ pub const PASS: PassDef = PassDef {
 fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
     let mut rho = a.arrays.take::<f32>("rho");
     let (kind, drho): (&[u32], &[f32]) = (a.arrays.get("kind"), a.arrays.get("drho"));
-    let dt = a.params.dt;
+    let (dt, clamp, rho0) = (a.params.dt, a.params.clamp_negative != 0, a.params.rho0);
     rho.par_iter_mut().zip(kind).zip(drho).for_each(|((r, &k), &rate)| {
         if k == KIND_FLUID {
-            *r += dt * rate;
+            let next = *r + dt * rate;
+            *r = if clamp { next.max(rho0) } else { next };
         }
     });
     a.arrays.put("rho", rho);

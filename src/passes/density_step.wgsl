@@ -1,4 +1,5 @@
-// Twin of src/passes/density_step.rs: ρ_{n+1} = ρ_n + dt (dρ/dt)_n for the fluid.
+// Twin of src/passes/density_step.rs: ρ_{n+1} = ρ_n + dt (dρ/dt)_n for the fluid, at least ρ0
+// with scheme.negative_pressure = "clamp" (no tension at a free surface).
 #import params
 
 @group(0) @binding(2) var<storage, read> kind: array<u32>;
@@ -12,6 +13,10 @@ fn density_step(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     if (kind[i] == KIND_FLUID) {
-        rho[i] = rho[i] + P.dt * drho[i];
+        var r = rho[i] + P.dt * drho[i];
+        if (P.clamp_negative != 0u) {
+            r = max(r, P.rho0);
+        }
+        rho[i] = r;
     }
 }
