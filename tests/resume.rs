@@ -87,7 +87,8 @@ fn sigterm_then_resume_is_bit_identical_to_an_uninterrupted_run() {
     same_outputs(&a, &b, &OUTPUTS);
 }
 
-/// Starts a run into `out`, waits until `ready(out)` and sends `sig`; returns the exit code.
+/// Starts a run of the paper's case into `out`, waits until `ready(out)` and sends `sig`; returns
+/// the exit code.
 fn interrupt(
     out: &Path,
     backend: &str,
@@ -96,12 +97,20 @@ fn interrupt(
     ready: impl Fn(&Path) -> bool,
     sig: &str,
 ) -> Option<i32> {
-    let mut child = sloshsph()
-        .args(["run", "cases/ono2007-sloshing.toml", "--out"])
-        .arg(out)
-        .args(args(backend, end, extra))
-        .spawn()
-        .unwrap();
+    interrupt_case("cases/ono2007-sloshing.toml", out, backend, end, extra, ready, sig)
+}
+
+/// As `interrupt`, for any case file.
+fn interrupt_case(
+    case: &str,
+    out: &Path,
+    backend: &str,
+    end: &str,
+    extra: &[&str],
+    ready: impl Fn(&Path) -> bool,
+    sig: &str,
+) -> Option<i32> {
+    let mut child = sloshsph().args(["run", case, "--out"]).arg(out).args(args(backend, end, extra)).spawn().unwrap();
     let t0 = Instant::now();
     while !ready(out) && t0.elapsed() < Duration::from_secs(120) {
         std::thread::sleep(Duration::from_millis(5));
@@ -249,4 +258,22 @@ fn blow_up_leaves_the_last_good_state_to_resume_from() {
     assert_eq!(o.status.code(), Some(1));
     let again = String::from_utf8_lossy(&o.stderr);
     assert!(again.contains("step 438") && again.contains("particle 1172"), "{again}");
+}
+
+/// The δ-SPH scheme (carried density in the checkpoint, gauges.csv among the outputs): SIGKILL
+/// after a periodic checkpoint, then resume, gives the uninterrupted run's files byte for byte.
+#[test]
+fn delta_sph_sigkill_then_resume_is_bit_identical() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    let case = "cases/paper-tank-delta-sph.toml";
+    let extra = ["particles.spacing=0.05", "output.checkpoint_every=600"];
+    let st = sloshsph().args(["run", case, "--out"]).arg(&a).args(args("cpu", "1.2", &extra)).status();
+    assert!(st.unwrap().success());
+    let ready = |o: &Path| o.join("checkpoint.bin").exists() && rows(o) > 60;
+    let code = interrupt_case(case, &b, "cpu", "1.2", &extra, ready, "-KILL");
+    assert_eq!(code, None, "killed by a signal");
+    let st = sloshsph().args(["run", "--backend", "cpu", "--quiet", "--resume"]).arg(&b).status().unwrap();
+    assert!(st.success());
+    same_outputs(&a, &b, &["timeseries.csv", "wall_pressure.csv", "gauges.csv", "particles/001200.csv"]);
 }
