@@ -33,9 +33,10 @@ pub const PASS: PassDef = PassDef {
         read("vpred"),
         read("kind"),
         read("rho"),
-        read("press"),
+        read("p_rho2"),
         write("acc"),
         write("drho"),
+        read("vol"),
         read("id"),
         write("faults"),
     ],
@@ -51,7 +52,8 @@ struct Inputs<'a> {
     vpred: &'a [Vector],
     kind: &'a [u32],
     rho: &'a [f32],
-    press: &'a [f32],
+    p_rho2: &'a [f32],
+    vol: &'a [f32],
     body: Vector,
     damping: f32,
 }
@@ -66,7 +68,8 @@ fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
         vpred: arr.get("vpred"),
         kind: arr.get("kind"),
         rho: arr.get("rho"),
-        press: arr.get("press"),
+        p_rho2: arr.get("p_rho2"),
+        vol: arr.get("vol"),
         body: vector(a.step.body_x, a.step.body_y),
         damping: a.step.damping,
     };
@@ -89,8 +92,8 @@ fn particle(x: &Inputs, near: &mut impl Neighbours, i: usize) -> (Vector, f32) {
     let p = x.p;
     let (xi, vi, rho_i) = (x.pos[i], x.vpred[i], x.rho[i]);
     let fluid_i = x.kind[i] == KIND_FLUID;
-    let p_i = x.press[i] / (rho_i * rho_i);
-    let p_i_push = x.press[i].max(0.0) / (rho_i * rho_i);
+    let p_i = x.p_rho2[i];
+    let p_i_push = p_i.max(0.0);
     let (mut ax, mut ay, mut dr) = (0.0f32, 0.0f32, 0.0f32);
     near.visit(i, xi, |q| {
         let fluid_j = x.kind[q.j] == KIND_FLUID;
@@ -99,11 +102,7 @@ fn particle(x: &Inputs, near: &mut impl Neighbours, i: usize) -> (Vector, f32) {
         }
         let (d, g, rho_j, vj) = (q.d, q.g, x.rho[q.j], x.vpred[q.j]);
         let vdotx = (vi.x - vj.x) * d.x + (vi.y - vj.y) * d.y;
-        let pp = if fluid_i && fluid_j {
-            p_i + x.press[q.j] / (rho_j * rho_j)
-        } else {
-            p_i_push + x.press[q.j].max(0.0) / (rho_j * rho_j)
-        };
+        let pp = if fluid_i && fluid_j { p_i + x.p_rho2[q.j] } else { p_i_push + x.p_rho2[q.j].max(0.0) };
         let c = p.mass * (pp + viscosity_pi(p, vdotx, q.r2, rho_i, rho_j)) * g;
         ax -= c * d.x;
         ay -= c * d.y;
@@ -111,7 +110,7 @@ fn particle(x: &Inputs, near: &mut impl Neighbours, i: usize) -> (Vector, f32) {
             dr += p.mass * g * vdotx;
             if fluid_j {
                 let rho_h = -(p.rho0 * p.inv_c0_sq) * (x.body.x * d.x + x.body.y * d.y);
-                dr -= p.delta_hc0 * (2.0 * (rho_j - rho_i - rho_h)) * g * (p.mass / rho_j);
+                dr -= p.delta_hc0 * (2.0 * (rho_j - rho_i - rho_h)) * g * x.vol[q.j];
             }
         }
     });

@@ -12,11 +12,12 @@
 @group(0) @binding(4) var<storage, read> vpred: array<Vector>;
 @group(0) @binding(5) var<storage, read> kind: array<u32>;
 @group(0) @binding(6) var<storage, read> rho: array<f32>;
-@group(0) @binding(7) var<storage, read> press: array<f32>;
+@group(0) @binding(7) var<storage, read> p_rho2: array<f32>;
 @group(0) @binding(8) var<storage, read_write> acc: array<Vector>;
 @group(0) @binding(9) var<storage, read_write> drho: array<f32>;
-@group(0) @binding(10) var<storage, read> id: array<u32>;
-@group(0) @binding(11) var<storage, read_write> faults: array<atomic<u32>>;
+@group(0) @binding(10) var<storage, read> vol: array<f32>;
+@group(0) @binding(11) var<storage, read> id: array<u32>;
+@group(0) @binding(12) var<storage, read_write> faults: array<atomic<u32>>;
 
 // Monaghan's Π for an approaching pair, Π = −α h c₀ (v·x) / ((r² + 0.01 h²) ρ̄).
 fn viscosity_pi(vdotx: f32, r2: f32, rho_i: f32, rho_j: f32) -> f32 {
@@ -36,11 +37,11 @@ fn delta_force(@builtin(global_invocation_id) gid: vec3<u32>) {
     let vi = vpred[i];
     let rho_i = rho[i];
     let fluid_i = kind[i] == KIND_FLUID;
-    let p_i = press[i] / (rho_i * rho_i);
+    let p_i = p_rho2[i];
     // With a wall on either side of a pair, the fluid's pressure counts only where it pushes:
     // walls push, never pull (a free-surface particle's small negative pressure would draw it
     // into the wall).
-    let p_i_push = max(press[i], 0.0) / (rho_i * rho_i);
+    let p_i_push = max(p_i, 0.0);
     var ax = 0.0;
     var ay = 0.0;
     var dr = 0.0;
@@ -60,9 +61,9 @@ fn delta_force(@builtin(global_invocation_id) gid: vec3<u32>) {
             let vdotx = (vi.x - vj.x) * d.x + (vi.y - vj.y) * d.y;
             var pp = 0.0;
             if (fluid_i && fluid_j) {
-                pp = p_i + press[j] / (rho_j * rho_j);
+                pp = p_i + p_rho2[j];
             } else {
-                pp = p_i_push + max(press[j], 0.0) / (rho_j * rho_j);
+                pp = p_i_push + max(p_rho2[j], 0.0);
             }
             let c = P.mass * (pp + viscosity_pi(vdotx, r2, rho_i, rho_j)) * g;
             ax -= c * d.x;
@@ -72,7 +73,7 @@ fn delta_force(@builtin(global_invocation_id) gid: vec3<u32>) {
                 if (fluid_j) {
                     // ρᴴ_j − ρᴴ_i of the hydrostatic field of the body force (Fourtakas et al.).
                     let rho_h = -(P.rho0 * P.inv_c0_sq) * (S.body_x * d.x + S.body_y * d.y);
-                    dr -= P.delta_hc0 * (2.0 * (rho_j - rho_i - rho_h)) * g * (P.mass / rho_j);
+                    dr -= P.delta_hc0 * (2.0 * (rho_j - rho_i - rho_h)) * g * vol[j];
                 }
             }
         }

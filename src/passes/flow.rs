@@ -37,24 +37,36 @@ fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
 
 /// The highest fluid particle of each surface column (−∞: empty).
 fn column_tops(p: &SimParams, pos: &[Vector], kind: &[u32], out: &mut Vec<f32>) {
-    out.clear();
-    out.resize(p.n_columns as usize, f32::NEG_INFINITY);
-    for (x, &k) in pos.iter().zip(kind) {
-        if k != KIND_FLUID {
-            continue;
-        }
-        let c = ((x.x * p.inv_column_width).floor().max(0.0) as u32).min(p.n_columns - 1) as usize;
-        if x.y > out[c] {
-            out[c] = x.y;
-        }
-    }
+    use rayon::prelude::*;
+    let n = p.n_columns as usize;
+    // Maxima per chunk, then of the chunks: a max is exact, so the order does not matter.
+    let tops = pos
+        .par_chunks(4096)
+        .zip(kind.par_chunks(4096))
+        .map(|(xs, ks)| {
+            let mut top = vec![f32::NEG_INFINITY; n];
+            for (x, &k) in xs.iter().zip(ks) {
+                if k != KIND_FLUID {
+                    continue;
+                }
+                let c = ((x.x * p.inv_column_width).floor().max(0.0) as u32).min(p.n_columns - 1) as usize;
+                if x.y > top[c] {
+                    top[c] = x.y;
+                }
+            }
+            top
+        })
+        .reduce(|| vec![f32::NEG_INFINITY; n], |a, b| a.iter().zip(&b).map(|(x, y)| x.max(*y)).collect());
+    *out = tops;
 }
 
 /// The REDUCE strided partial sums of |v|² over the fluid (twin of `probe_energy_partials`).
 pub fn kinetic_energy_partials(vpred: &[Vector], kind: &[u32]) -> [f32; REDUCE] {
+    use rayon::prelude::*;
     let mut partial = [0.0f32; REDUCE];
-    for (t, s) in partial.iter_mut().enumerate() {
-        // x and y apart, as the shader does (see probes.wgsl).
+    // Each partial sum is its own strided loop: computed in parallel, each in its own order.
+    partial.par_iter_mut().enumerate().for_each(|(t, s)| {
+        // x and y apart, as the shader does (see flow.wgsl).
         let (mut sx, mut sy) = (0.0f32, 0.0f32);
         let mut i = t;
         while i < vpred.len() {
@@ -66,7 +78,7 @@ pub fn kinetic_energy_partials(vpred: &[Vector], kind: &[u32]) -> [f32; REDUCE] 
             i += REDUCE;
         }
         *s = sx + sy;
-    }
+    });
     partial
 }
 

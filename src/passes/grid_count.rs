@@ -30,19 +30,21 @@ fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
 /// counted in cell 0, so that later passes stay in bounds, and reported: the largest id among
 /// them, as the shader's atomicMax reports it.
 pub fn grid_count(p: &SimParams, pos: &[Vector], id: &[u32], cell: &mut [u32], count: &mut [u32]) -> Result<(), Fault> {
+    use rayon::prelude::*;
+    // The cells in parallel (u32::MAX marks outside), then the counts in order.
+    cell.par_iter_mut()
+        .zip(pos)
+        .for_each(|(c, q)| *c = cell_coords(p, *q).map_or(u32::MAX, |(cx, cy)| cy * p.grid_nx + cx));
     let mut outside: Option<Fault> = None;
-    for (i, (c, q)) in cell.iter_mut().zip(pos).enumerate() {
-        let k = match cell_coords(p, *q) {
-            Some((cx, cy)) => cy * p.grid_nx + cx,
-            None => {
-                if outside.is_none_or(|o| (id[i] as usize) > o.id()) {
-                    outside = Some(Fault::OutsideGrid { id: id[i] as usize, x: q.x, y: q.y });
-                }
-                0
+    for (i, c) in cell.iter_mut().enumerate() {
+        if *c == u32::MAX {
+            let q = pos[i];
+            if outside.is_none_or(|o| (id[i] as usize) > o.id()) {
+                outside = Some(Fault::OutsideGrid { id: id[i] as usize, x: q.x, y: q.y });
             }
-        };
-        *c = k;
-        count[k as usize] += 1;
+            *c = 0;
+        }
+        count[*c as usize] += 1;
     }
     outside.map_or(Ok(()), Err)
 }

@@ -5,7 +5,9 @@
 //!   p_w = [Σ_f p_f W_wf + f · Σ_f ρ_f (x_w − x_f) W_wf] / Σ_f W_wf,
 //!
 //! and the density of that pressure, ρ_w = ρ0 + p_w / c₀², which the momentum and continuity
-//! equations use for the wall's side of a pair. Roof and baffles are walls like any other.
+//! equations use for the wall's side of a pair. Roof and baffles are walls like any other. Then,
+//! for every particle, p/ρ² and the volume m/ρ: `delta_force` reads them per pair instead of
+//! dividing per pair.
 
 use super::neighbours::{GridFeed, Neighbours, for_each_particle};
 use super::{Domain, GpuForm, PassDef, TwinArgs, entry, read, write};
@@ -25,6 +27,8 @@ pub const PASS: PassDef = PassDef {
         read("kind"),
         write("rho"),
         write("press"),
+        write("p_rho2"),
+        write("vol"),
         read("id"),
         write("faults"),
     ],
@@ -53,9 +57,16 @@ fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
             *r = p.rho0 + pw * p.inv_c0_sq;
         }
     });
-    let fault = faults::density_fault(p, arr.get("id"), &rho);
+    let (mut p_rho2, mut vol) = (a.arrays.take::<f32>("p_rho2"), a.arrays.take::<f32>("vol"));
+    p_rho2.par_iter_mut().zip(vol.par_iter_mut()).zip(press.par_iter().zip(&rho)).for_each(|((q, v), (&pr, &r))| {
+        *q = pr / (r * r);
+        *v = p.mass / r;
+    });
+    let fault = faults::density_fault(p, a.arrays.get("id"), &rho);
     a.arrays.put("press", press);
     a.arrays.put("rho", rho);
+    a.arrays.put("p_rho2", p_rho2);
+    a.arrays.put("vol", vol);
     fault.map_or(Ok(()), Err)
 }
 

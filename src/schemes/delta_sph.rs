@@ -43,6 +43,8 @@ pub const FIELDS: &[FieldDecl] = &[
     FieldDecl::new("press", F32, Particles, Step, true),
     FieldDecl::new("acc", Vector, Particles, Step, false),
     FieldDecl::new("drho", F32, Particles, Step, false),
+    FieldDecl::new("p_rho2", F32, Particles, Step, false),
+    FieldDecl::new("vol", F32, Particles, Step, false),
     FieldDecl::new("watched", U32, Watched, Input, false),
     FieldDecl::new("face_pts", Vector, Watched, Input, false),
     FieldDecl::new("gauge_x", F32, Gauges, Input, false),
