@@ -246,4 +246,42 @@ mod tests {
             assert!((fd - an).abs() < 2e-2 * k.sigma as f64 / 0.026, "r={r}: {fd} vs {an}");
         }
     }
+
+    /// Wendland C2: ∫ W dA = 1 by fine quadrature; the square-lattice sum Σ dx² W within 0.6 %
+    /// at h = 1.5 dx (the δ-SPH default; measured 1.0051, a property of the kernel on a square
+    /// lattice); W and (dW/dr)/r vanish at the support 2h; and (dW/dr)/r · r matches a finite
+    /// difference of W.
+    #[test]
+    fn wendland_normalised_compact_and_consistent() {
+        let h = 0.03f32;
+        let k = Wendland::new(h);
+        let n = 20_000;
+        let rmax = 2.0 * h as f64;
+        let dr = rmax / n as f64;
+        let area: f64 = (0..n)
+            .map(|i| {
+                let r = (i as f64 + 0.5) * dr;
+                2.0 * std::f64::consts::PI * r * Kernel::w(&k, r as f32) as f64 * dr
+            })
+            .sum();
+        assert!((area - 1.0).abs() < 1e-5, "∫W = {area}");
+        let dx = h / 1.5;
+        let mut lattice = 0.0f64;
+        for i in -6..=6 {
+            for j in -6..=6 {
+                let r = ((i * i + j * j) as f32).sqrt() * dx;
+                lattice += (dx * dx * Kernel::w(&k, r)) as f64;
+            }
+        }
+        assert!((lattice - 1.0).abs() < 6e-3, "lattice sum {lattice}");
+        assert_eq!(Kernel::w(&k, 2.0 * h), 0.0);
+        assert_eq!(k.grad_w_over_r(2.0 * h), 0.0);
+        for i in 1..100 {
+            let r = rmax * i as f64 / 100.0;
+            let e = 1e-6;
+            let fd = (Kernel::w(&k, (r + e) as f32) as f64 - Kernel::w(&k, (r - e) as f32) as f64) / (2.0 * e);
+            let an = k.grad_w_over_r(r as f32) as f64 * r;
+            assert!((fd - an).abs() < 2e-2 * k.0.sigma as f64 / h as f64, "r={r}: {fd} vs {an}");
+        }
+    }
 }

@@ -82,3 +82,33 @@ fn wave_height_at_the_wall_converges_toward_linear_theory() {
     assert!(errors[1] < errors[0] && errors[1] < 0.10, "{msg}");
     eprintln!("{msg}");
 }
+
+/// The wall load is momentum-consistent: in a step of the shaken tank, the forces the fluid gets
+/// from everything but the body force, m Σ_fluid (aᵢ − f), and the forces the walls get from the
+/// fluid, m Σ_wall a_w, cancel (pair forces are equal and opposite; fluid–fluid pairs cancel
+/// among themselves). Asserted within 10⁻⁶ of the fluid's weight (measured 2·10⁻⁸: f32
+/// rounding of the pair sums).
+#[test]
+fn wall_particle_forces_are_equal_and_opposite_to_the_walls_pull_on_the_fluid() {
+    use sloshsph::dim::Vector;
+    use sloshsph::engine::cpu::CpuEngine;
+    use sloshsph::params::KIND_FLUID;
+    let c = case(&["particles.spacing=0.05", "time.settling=0.2", "time.end=1.0"]);
+    let steps = (0.6 / c.dt()) as usize;
+    let (sim, _) = run(&c, steps);
+    let cpu = sim.backend.as_any().and_then(|b| b.downcast_ref::<CpuEngine>()).expect("the CPU engine");
+    let (acc, kind): (&[Vector], &[u32]) = (cpu.field("acc"), cpu.field("kind"));
+    let t = (steps - 1) as f64 * c.dt();
+    let body = sim.drive(t).body;
+    let m = sim.params.mass as f64;
+    let (mut sx, mut sy) = (0.0f64, 0.0f64);
+    for (a, &k) in acc.iter().zip(kind) {
+        let (ax, ay) = if k == KIND_FLUID { (a.x - body.x, a.y - body.y) } else { (a.x, a.y) };
+        sx += m * ax as f64;
+        sy += m * ay as f64;
+    }
+    let weight = sim.fluid_mass() * 9.8;
+    assert!(body.x != 0.0, "the tank is being shaken at t = {t}");
+    assert!(sx.abs() < 1e-6 * weight && sy.abs() < 1e-6 * weight, "net internal force ({sx}, {sy}) N/m");
+    eprintln!("net internal force ({sx:.3e}, {sy:.3e}) N/m against a weight of {weight:.0} N/m");
+}
