@@ -50,6 +50,11 @@ impl RunSeries {
         if rows.is_empty() {
             return Err(format!("{}/timeseries.csv has no rows", dir.display()));
         }
+        Self::new(dir, case, rows)
+    }
+
+    /// From a run's case and rows (the report has read them already): adds linear theory.
+    pub fn new(dir: &Path, case: Case, rows: Vec<TimeseriesRow>) -> Result<Self, String> {
         let dt = case.dt();
         let last = rows.last().map_or(0, |r| r.step);
         let force = Forcing::from_case(&case).map_err(|e| e.to_string())?;

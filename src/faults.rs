@@ -7,6 +7,9 @@ use crate::dim::Vector;
 use crate::params::{KIND_WALL, SimParams};
 use rayon::prelude::*;
 
+/// Fault words per step slot of the GPU's batch buffers (twin of FAULTS in faults.wgsl).
+pub const WORDS: u64 = 3;
+
 /// Why a step stopped the run.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Fault {

@@ -119,7 +119,7 @@ impl Sizes {
             columns: params.n_columns as u64,
             batch: batch as u64,
             reduce: crate::passes::flow::REDUCE as u64,
-            faults: crate::engine::gpu::FAULTS,
+            faults: crate::faults::WORDS,
             gauges: params.n_gauges as u64,
         }
     }

@@ -19,11 +19,11 @@
 //! collapse. Every pressure field of one report shares one colour range, stated in report.md.
 
 use crate::case::{Case, ExcitationKind};
+use crate::compare::RunSeries;
 use crate::excitation::Forcing;
 use crate::output::TimeseriesRow;
 use crate::plot::{self, ColourScale, Figure, Line};
 use crate::theory::Housner;
-use crate::theory::linear::LinearTank;
 use plotters::style::RGBColor;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -326,32 +326,21 @@ fn hydrostatics(r: &mut Report, step: u64, snap: &[SnapRow], scale: &ColourScale
 /// Figs. 5–8 of a shaken tank, with the per-period tables.
 fn sloshing(r: &mut Report, shaken: &[(f64, (u64, Vec<SnapRow>))], scale: &ColourScale) -> Result<(), String> {
     let case = r.case.clone();
-    let dt = case.dt();
-    let (rho, g, depth) = (case.fluid.density, case.gravity, case.fluid.depth);
     let caveat = theory_caveat(&case);
-    // Per-period tables use the forcing period of a sinusoid, otherwise the first sloshing
-    // period of the tank.
-    let tank = LinearTank { rho, g, depth, width: case.tank.width, modes: 40 };
-    let omega = case
-        .excitation
-        .omega
-        .filter(|_| case.excitation.kind == ExcitationKind::Sinusoid)
-        .unwrap_or(tank.omega2(1).sqrt());
-    let period = 2.0 * std::f64::consts::PI / omega;
-    let ts = excitation_start(&case);
-    // Linear theory on the run's own steps and forcing.
-    let last_step = r.rows.last().map(|x| x.step).unwrap_or(0);
+    // Linear theory on the run's own steps and forcing, and the forcing period (a sinusoid's,
+    // otherwise the tank's first sloshing period).
+    let series = RunSeries::new(r.dir, case.clone(), r.rows.clone())?;
+    let (period, ts) = series.period_and_start();
+    let lin = &series.linear;
     let force = Forcing::from_case(&case).map_err(|e| e.to_string())?;
-    let forcing: Vec<f64> = (0..=last_step).map(|k| force.a_x(k as f64 * dt)).collect();
-    let lin = tank.response(&forcing, dt);
     if let Some(c) = caveat {
         r.row("reference theories", c.to_string());
     }
-    let wave = wave_height(r, &lin, ts, period, caveat)?;
+    let wave = wave_height(r, lin, ts, period, caveat)?;
     housner_scatter(r, shaken, scale, &force, caveat)?;
     let periods = ((r.rows.last().map(|x| x.t).unwrap_or(0.0) - ts) / period).floor() as usize;
-    wall_loads(r, &lin, caveat)?;
-    let loads = md_loads(&r.rows, &lin, ts, period, periods);
+    wall_loads(r, lin, caveat)?;
+    let loads = md_loads(&r.rows, lin, ts, period, periods);
     let _ = writeln!(r.md);
     r.md.push_str(&loads);
     let _ = writeln!(r.md, "\n## Wave height at the left wall per forcing period (T = {period:.4} s)\n");
@@ -364,8 +353,7 @@ fn sloshing(r: &mut Report, shaken: &[(f64, (u64, Vec<SnapRow>))], scale: &Colou
         let _ = writeln!(r.md, "| {} | {:.4} | {:.4} | {:.3} | {:.4} |", k + 1, w.0, w.1, w.0 / w.1, w.4);
     }
     let _ = writeln!(r.md, "\n## Wave gauge and wall load at the left wall per forcing period\n");
-    let own = crate::compare::RunSeries::load(r.dir)?;
-    r.md.push_str(&crate::compare::period_table(&[own]));
+    r.md.push_str(&crate::compare::period_table(std::slice::from_ref(&series)));
     Ok(())
 }
 

@@ -141,17 +141,32 @@ fn sigint_then_resume_is_bit_identical() {
 /// resume cuts off and rewrites identically.
 #[test]
 fn sigkill_after_a_periodic_checkpoint_then_resume_is_bit_identical() {
+    let case = "cases/ono2007-sloshing.toml";
+    killed_and_resumed_equals_uninterrupted(case, "3.0", &[], &["output.checkpoint_every=500"], 100, &OUTPUTS);
+}
+
+/// Runs `case` to `end` uninterrupted, and again with `checkpointing` overrides killed (SIGKILL)
+/// once it has a checkpoint and more than `after_rows` rows, then resumed: the `files` of the two
+/// are byte-identical.
+fn killed_and_resumed_equals_uninterrupted(
+    case: &str,
+    end: &str,
+    extra: &[&str],
+    checkpointing: &[&str],
+    after_rows: usize,
+    files: &[&str],
+) {
     let dir = tempfile::tempdir().unwrap();
     let (a, b) = (dir.path().join("a"), dir.path().join("b"));
-    let st =
-        sloshsph().args(["run", "cases/ono2007-sloshing.toml", "--out"]).arg(&a).args(args("cpu", "3.0", &[])).status();
+    let st = sloshsph().args(["run", case, "--out"]).arg(&a).args(args("cpu", end, extra)).status();
     assert!(st.unwrap().success());
-    let ready = |o: &Path| o.join("checkpoint.bin").exists() && rows(o) > 100;
-    let code = interrupt(&b, "cpu", "3.0", &["output.checkpoint_every=500"], ready, "-KILL");
+    let ready = |o: &Path| o.join("checkpoint.bin").exists() && rows(o) > after_rows;
+    let with: Vec<&str> = extra.iter().chain(checkpointing).copied().collect();
+    let code = interrupt_case(case, &b, "cpu", end, &with, ready, "-KILL");
     assert_eq!(code, None, "killed by a signal");
     let st = sloshsph().args(["run", "--backend", "cpu", "--quiet", "--resume"]).arg(&b).status().unwrap();
     assert!(st.success());
-    same_outputs(&a, &b, &OUTPUTS);
+    same_outputs(&a, &b, files);
 }
 
 /// A chain: interrupted, resumed and interrupted again, resumed to the end.
@@ -264,16 +279,14 @@ fn blow_up_leaves_the_last_good_state_to_resume_from() {
 /// after a periodic checkpoint, then resume, gives the uninterrupted run's files byte for byte.
 #[test]
 fn delta_sph_sigkill_then_resume_is_bit_identical() {
-    let dir = tempfile::tempdir().unwrap();
-    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
-    let case = "cases/paper-tank-delta-sph.toml";
-    let extra = ["particles.spacing=0.05", "output.checkpoint_every=600"];
-    let st = sloshsph().args(["run", case, "--out"]).arg(&a).args(args("cpu", "1.2", &extra)).status();
-    assert!(st.unwrap().success());
-    let ready = |o: &Path| o.join("checkpoint.bin").exists() && rows(o) > 60;
-    let code = interrupt_case(case, &b, "cpu", "1.2", &extra, ready, "-KILL");
-    assert_eq!(code, None, "killed by a signal");
-    let st = sloshsph().args(["run", "--backend", "cpu", "--quiet", "--resume"]).arg(&b).status().unwrap();
-    assert!(st.success());
-    same_outputs(&a, &b, &["timeseries.csv", "wall_pressure.csv", "gauges.csv", "particles/001200.csv"]);
+    let files = ["timeseries.csv", "wall_pressure.csv", "gauges.csv", "particles/001200.csv"];
+    let (extra, checkpointing) = (["particles.spacing=0.05"], ["output.checkpoint_every=600"]);
+    killed_and_resumed_equals_uninterrupted(
+        "cases/paper-tank-delta-sph.toml",
+        "1.2",
+        &extra,
+        &checkpointing,
+        60,
+        &files,
+    );
 }

@@ -42,7 +42,7 @@ fn twin<K: Kernel>(a: &mut TwinArgs) -> Result<(), Fault> {
     let r = &*a.arrays;
     let grid = GridFeed::<K>::with_kernel(a.params, r.get("cell_start"), r.get("pos"));
     let (kind, rho, gauge_x): (&[u32], &[f32], &[f32]) = (r.get("kind"), r.get("rho"), r.get("gauge_x"));
-    a.probes.gauges = gauge_x.iter().map(|&x| surface_at(a.params, grid, kind, rho, x)).collect();
+    a.probes.gauges = gauge_x.par_iter().map(|&x| surface_at(a.params, grid, kind, rho, x)).collect();
     Ok(())
 }
 
@@ -60,21 +60,20 @@ fn fluid_fraction<K: Kernel>(p: &SimParams, mut grid: GridFeed<K>, kind: &[u32],
     f / (1.0 - s).max(0.25)
 }
 
-/// The surface height on the vertical line at x (twin of `probe_gauges`). The samples are
-/// independent, so φ is evaluated for all of them in parallel and then scanned in order (the
-/// shader stops at the crossing; the values and the answer are the same).
+/// The surface height on the vertical line at x (twin of `probe_gauges`).
 fn surface_at<K: Kernel>(p: &SimParams, grid: GridFeed<K>, kind: &[u32], rho: &[f32], x: f32) -> f32 {
     let n = ((p.gauge_top - p.gauge_bottom) / p.gauge_step) as u32;
-    let y = |k: u32| if k == 0 { p.gauge_bottom } else { p.gauge_bottom + k as f32 * p.gauge_step };
-    let phi: Vec<f32> = (0..=n).into_par_iter().map(|k| fluid_fraction(p, grid, kind, rho, vector(x, y(k)))).collect();
-    if phi[0] < 0.5 {
+    let mut prev = fluid_fraction(p, grid, kind, rho, vector(x, p.gauge_bottom));
+    if prev < 0.5 {
         return p.gauge_bottom;
     }
-    for k in 1..=n as usize {
-        let (prev, now) = (phi[k - 1], phi[k]);
-        if now < 0.5 {
-            return (y(k as u32) - p.gauge_step) + p.gauge_step * ((prev - 0.5) / (prev - now));
+    for k in 1..=n {
+        let y = p.gauge_bottom + k as f32 * p.gauge_step;
+        let phi = fluid_fraction(p, grid, kind, rho, vector(x, y));
+        if phi < 0.5 {
+            return (y - p.gauge_step) + p.gauge_step * ((prev - 0.5) / (prev - phi));
         }
+        prev = phi;
     }
-    y(n)
+    p.gauge_bottom + n as f32 * p.gauge_step
 }

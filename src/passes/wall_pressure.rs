@@ -40,6 +40,7 @@ pub const PASS: PassDef = PassDef {
 fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
     let mut press = a.arrays.take::<f32>("press");
     let mut rho = a.arrays.take::<f32>("rho");
+    let (mut p_rho2, mut vol) = (a.arrays.take::<f32>("p_rho2"), a.arrays.take::<f32>("vol"));
     let arr = &*a.arrays;
     let (pos, kind): (&[Vector], &[u32]) = (arr.get("pos"), arr.get("kind"));
     let body = crate::dim::vector(a.step.body_x, a.step.body_y);
@@ -52,17 +53,16 @@ fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
             extrapolated_pressure(p, near, kind, &rho, pos[i], body).max(0.0)
         }
     });
-    rho.par_iter_mut().zip(&press).zip(kind).for_each(|((r, &pw), &k)| {
+    // Then, per particle as the shader ends: the wall's density, p/ρ² and m/ρ.
+    let outs = rho.par_iter_mut().zip(p_rho2.par_iter_mut()).zip(vol.par_iter_mut());
+    outs.zip(press.par_iter().zip(kind)).for_each(|(((r, q), v), (&pr, &k))| {
         if k != KIND_FLUID {
-            *r = p.rho0 + pw * p.inv_c0_sq;
+            *r = p.rho0 + pr * p.inv_c0_sq;
         }
+        *q = pr / (*r * *r);
+        *v = p.mass / *r;
     });
-    let (mut p_rho2, mut vol) = (a.arrays.take::<f32>("p_rho2"), a.arrays.take::<f32>("vol"));
-    p_rho2.par_iter_mut().zip(vol.par_iter_mut()).zip(press.par_iter().zip(&rho)).for_each(|((q, v), (&pr, &r))| {
-        *q = pr / (r * r);
-        *v = p.mass / r;
-    });
-    let fault = faults::density_fault(p, a.arrays.get("id"), &rho);
+    let fault = faults::density_fault(p, arr.get("id"), &rho);
     a.arrays.put("press", press);
     a.arrays.put("rho", rho);
     a.arrays.put("p_rho2", p_rho2);

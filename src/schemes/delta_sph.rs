@@ -6,7 +6,7 @@
 //! stepped beside it. Its probes measure the wall loads consistently with these dynamics.
 
 use super::{InitialParticles, Scheme};
-use crate::fields::{Array, StepState};
+use crate::fields::StepState;
 use crate::fields::{
     Elem::{F32, U32, Vector},
     Extent::{
@@ -80,14 +80,7 @@ pub const RECORDING: Recording = Recording {
 /// Before the first step v_{−½} = v₀, and the fluid's density is the hydrostatic one the case
 /// set up (so that a still tank starts in equilibrium, without a start-up transient).
 fn initial_state(init: &InitialParticles) -> StepState {
-    let fields = vec![
-        ("pos", Array::Vector(init.pos.clone())),
-        ("vel", Array::Vector(init.vel.clone())),
-        ("vpred", Array::Vector(init.vel.clone())),
-        ("rho", Array::F32(init.rho.clone())),
-        ("kind", Array::U32(init.kind.clone())),
-    ];
-    StepState { fields }
+    init.state(FIELDS)
 }
 
 pub const SCHEME: Scheme =

@@ -7,7 +7,7 @@ pub mod recording;
 
 use crate::case::SchemeKind;
 use crate::dim::Vector;
-use crate::fields::{FieldDecl, StepState};
+use crate::fields::{Array, FieldDecl, StepState};
 use crate::kernel::KernelKind;
 use recording::Recording;
 
@@ -30,6 +30,21 @@ pub struct InitialParticles {
     pub kind: Vec<u32>,
     /// The density of the still fluid: hydrostatic for a scheme that carries it.
     pub rho: Vec<f32>,
+}
+
+impl InitialParticles {
+    /// The step state of `decls` before the first step: every checkpointed field from these
+    /// particles by name. v_{−½} and the predicted velocity both start as the velocity.
+    pub fn state(&self, decls: &[FieldDecl]) -> StepState {
+        let of = |name: &'static str| match name {
+            "pos" => Array::Vector(self.pos.clone()),
+            "vel" | "vpred" => Array::Vector(self.vel.clone()),
+            "kind" => Array::U32(self.kind.clone()),
+            "rho" => Array::F32(self.rho.clone()),
+            other => panic!("no initial value for the checkpointed field {other:?}"),
+        };
+        StepState { fields: decls.iter().filter(|d| d.checkpointed()).map(|d| (d.name, of(d.name))).collect() }
+    }
 }
 
 /// The scheme of a case's `scheme.kind`.

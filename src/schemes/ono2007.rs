@@ -3,7 +3,7 @@
 //! viscosity, leap-frog.
 
 use super::{InitialParticles, Scheme};
-use crate::fields::{Array, StepState};
+use crate::fields::StepState;
 use crate::fields::{
     Elem::{F32, Stress, U32, Vector},
     Extent::{
@@ -70,16 +70,10 @@ pub const RECORDING: Recording = Recording {
     probe: &[Op::Dispatch(&probes::PASS), Op::Dispatch(&flow::PASS), Op::Dispatch(&gauges::GAUGES_CUBIC)],
 };
 
-/// Before the first step v_{−½} = v₀: the predicted velocity starts as the velocity. (The
+/// Before the first step v_{−½} = v₀ and the predicted velocity is the velocity. (The
 /// summation density needs no initial density.)
 fn initial_state(init: &InitialParticles) -> StepState {
-    let fields = vec![
-        ("pos", Array::Vector(init.pos.clone())),
-        ("vel", Array::Vector(init.vel.clone())),
-        ("vpred", Array::Vector(init.vel.clone())),
-        ("kind", Array::U32(init.kind.clone())),
-    ];
-    StepState { fields }
+    init.state(FIELDS)
 }
 
 pub const SCHEME: Scheme =

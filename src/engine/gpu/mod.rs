@@ -30,8 +30,8 @@ use wgpu::util::DeviceExt;
 /// Reads a field's bytes by name (after an op of `GpuEngine::step_observed`).
 pub type FieldReader<'a> = &'a dyn Fn(&str) -> Vec<u8>;
 
-/// Fault words per step slot (twin of FAULTS in faults.wgsl).
-pub const FAULTS: u64 = 3;
+/// Fault words per step slot (`faults::WORDS`).
+pub const FAULTS: u64 = crate::faults::WORDS;
 /// Uniform offsets must be multiples of this (the WebGPU minimum alignment).
 const STEP_STRIDE: u64 = 256;
 /// Default workgroup size of the particle passes: 256 was the fastest of 32, 64, 128 and 256 on
