@@ -58,8 +58,10 @@ pub struct Tank {
     /// Inner height, m.
     pub height: f64,
     pub top: Top,
-    #[serde(default = "default_wall_layers")]
-    pub wall_layers: u32,
+    /// Layers of fixed wall particles outside the inner faces (default: as many as the kernel's
+    /// support 2h spans, `Case::wall_layers`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wall_layers: Option<u32>,
     /// Internal plates of wall particles, attached to a wall, the floor or the roof.
     #[serde(default)]
     pub baffles: Vec<Baffle>,
@@ -107,10 +109,6 @@ impl Tank {
     pub fn radius(&self) -> f64 {
         0.5 * self.width
     }
-}
-
-fn default_wall_layers() -> u32 {
-    3
 }
 
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
@@ -187,13 +185,26 @@ pub enum SchemeKind {
     DeltaSph,
 }
 
+/// δ-SPH's default h/dx: with h = 2 dx the free sloshing of the paper's tank decays at about a
+/// third of the rate it does with 1.5 dx (docs/validation.md, "Dissipation").
+pub const DELTA_SPH_H_OVER_DX: f64 = 2.0;
+
 impl SchemeKind {
     /// h/dx when the case does not set it: the paper's 1.3; for δ-SPH the value of the study in
     /// docs/validation.md.
     pub fn default_h_over_dx(self) -> f64 {
         match self {
             SchemeKind::Ono2007 => 1.3,
-            SchemeKind::DeltaSph => 1.5,
+            SchemeKind::DeltaSph => DELTA_SPH_H_OVER_DX,
+        }
+    }
+
+    /// α of the artificial viscosity when the case does not set it: the paper's 0.01 (eq 10);
+    /// none for δ-SPH, whose density diffusion keeps it stable (docs/delta-sph.md, "Dissipation").
+    pub fn default_alpha_pi(self) -> f64 {
+        match self {
+            SchemeKind::Ono2007 => 0.01,
+            SchemeKind::DeltaSph => 0.0,
         }
     }
 
@@ -222,8 +233,9 @@ pub struct Scheme {
     /// Smoothing length over spacing; the support radius is 2h (default: per kind).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub h_over_dx: Option<f64>,
-    #[serde(default = "d_alpha_pi")]
-    pub alpha_pi: f64,
+    /// α of the artificial viscosity (default: per kind, `Scheme::alpha_pi`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alpha_pi: Option<f64>,
     #[serde(default)]
     pub beta_pi: f64,
     /// η of eq (17): c = η √(200 g H).
@@ -253,14 +265,14 @@ pub struct Scheme {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sound_speed: Option<f64>,
     /// δ-SPH: the factor of the artificial viscosity between fluid and wall particles (1: as
-    /// between fluid particles; 0: the walls exert no viscous traction, free slip), as
-    /// DualSPHysics' ViscoBoundFactor.
+    /// between fluid particles; 0, the default: the walls exert no viscous traction, free slip),
+    /// as DualSPHysics' ViscoBoundFactor.
     #[serde(default = "d_wall_viscosity")]
     pub wall_viscosity: f64,
 }
 
 fn d_wall_viscosity() -> f64 {
-    1.0
+    0.0
 }
 
 fn d_delta() -> f64 {
@@ -272,6 +284,11 @@ impl Scheme {
     pub fn h_over_dx(&self) -> f64 {
         self.h_over_dx.unwrap_or(self.kind.default_h_over_dx())
     }
+
+    /// α of the artificial viscosity: the case's, or the kind's default.
+    pub fn alpha_pi(&self) -> f64 {
+        self.alpha_pi.unwrap_or(self.kind.default_alpha_pi())
+    }
 }
 
 fn d_density_band() -> [f64; 2] {
@@ -280,9 +297,6 @@ fn d_density_band() -> [f64; 2] {
 
 fn d_kind() -> SchemeKind {
     SchemeKind::Ono2007
-}
-fn d_alpha_pi() -> f64 {
-    0.01
 }
 fn d_eta() -> f64 {
     0.1
@@ -308,7 +322,7 @@ impl Default for Scheme {
         Scheme {
             kind: d_kind(),
             h_over_dx: None,
-            alpha_pi: d_alpha_pi(),
+            alpha_pi: None,
             beta_pi: 0.0,
             eta: d_eta(),
             phi_factor: d_phi_factor(),
@@ -525,6 +539,11 @@ impl Excitation {
 }
 
 impl Case {
+    /// The wall layers: the case's, or as many as the support 2h spans, ⌈2h/dx⌉.
+    pub fn wall_layers(&self) -> u32 {
+        self.tank.wall_layers.unwrap_or((2.0 * self.scheme.h_over_dx() - 1e-9).ceil() as u32)
+    }
+
     /// Whether (x, z) lies strictly inside a 3-D tank's plan.
     pub fn inside_plan(&self, x: f64, z: f64) -> bool {
         let t = &self.tank;

@@ -204,7 +204,7 @@ impl Case {
             );
         }
         // Fluid and wall particles together lie within the tank and its wall layers.
-        let layers = 2.0 * self.tank.wall_layers.min(8) as f64;
+        let layers = 2.0 * self.wall_layers().min(8) as f64;
         let across = if self.tank.shape.dim() == 3 { (self.tank.depth_z() / dx).round() + layers } else { 1.0 };
         let sites = ((self.tank.width / dx).round() + layers) * ((self.tank.height / dx).round() + layers) * across;
         if sites > MAX_PARTICLES as f64 {
@@ -229,21 +229,21 @@ impl Case {
             );
         }
         let layers_needed = (2.0 * h_over_dx - 1e-9).ceil() as u32;
-        if self.tank.wall_layers < layers_needed {
+        let wall_layers = self.wall_layers();
+        if wall_layers < layers_needed {
             return err(
                 "tank.wall_layers",
                 format!(
-                    "{} layers are too few: the support radius 2h = {:.2} dx needs at least {layers_needed}",
-                    self.tank.wall_layers,
+                    "{wall_layers} layers are too few: the support radius 2h = {:.2} dx needs at least {layers_needed}",
                     2.0 * h_over_dx
                 ),
             );
         }
-        if self.tank.wall_layers > 8 {
-            return err("tank.wall_layers", format!("{} is not allowed: at most 8 layers", self.tank.wall_layers));
+        if wall_layers > 8 {
+            return err("tank.wall_layers", format!("{wall_layers} is not allowed: at most 8 layers"));
         }
-        if !(s.alpha_pi.is_finite() && s.alpha_pi >= 0.0) {
-            return err("scheme.alpha_pi", format!("{} is not allowed: must be ≥ 0", s.alpha_pi));
+        if !(s.alpha_pi().is_finite() && s.alpha_pi() >= 0.0) {
+            return err("scheme.alpha_pi", format!("{} is not allowed: must be ≥ 0", s.alpha_pi()));
         }
         if !(s.beta_pi.is_finite() && s.beta_pi >= 0.0) {
             return err("scheme.beta_pi", format!("{} is not allowed: must be ≥ 0", s.beta_pi));
@@ -462,7 +462,7 @@ impl Case {
             ("fluid.density", self.fluid.density),
             ("fluid.viscosity", self.fluid.viscosity),
             ("particles.spacing", dx),
-            ("scheme.alpha_pi", self.scheme.alpha_pi),
+            ("scheme.alpha_pi", self.scheme.alpha_pi()),
             ("scheme.beta_pi", self.scheme.beta_pi),
             ("scheme.eta", self.scheme.eta),
             ("scheme.b", self.scheme.b),
@@ -504,7 +504,7 @@ impl Case {
             "fluid.density" => self.fluid.density.to_string(),
             "fluid.viscosity" => self.fluid.viscosity.to_string(),
             "particles.spacing" => self.particles.spacing.to_string(),
-            "scheme.alpha_pi" => self.scheme.alpha_pi.to_string(),
+            "scheme.alpha_pi" => self.scheme.alpha_pi().to_string(),
             "scheme.beta_pi" => self.scheme.beta_pi.to_string(),
             "scheme.eta" => self.scheme.eta.to_string(),
             "scheme.b" => self.scheme.b.to_string(),

@@ -9,16 +9,49 @@ impl Case {
     /// ends before its excitation starts is only settling (a smoke run, or `study spacing` with a
     /// short `time.end`), so it is allowed, and said.
     pub fn warnings(&self) -> Vec<(String, String)> {
+        let mut w = self.baffle_warnings();
+        w.extend(self.settling_only_warning());
+        w
+    }
+
+    /// A baffle thinner than the kernel's reach: the fluid on its two sides, each dx/2 from a
+    /// face, lies within 2h of each other and interacts through the plate.
+    fn baffle_warnings(&self) -> Vec<(String, String)> {
+        let dx = self.particles.spacing;
+        let support = 2.0 * self.scheme.h_over_dx() * dx;
+        let thin = |t: f64| t + dx < support - 1e-9 * dx;
+        self.tank
+            .baffles
+            .iter()
+            .enumerate()
+            .filter(|(_, b)| thin(b.thickness))
+            .map(|(k, b)| {
+                (
+                    format!("tank.baffles[{k}].thickness"),
+                    format!(
+                        "{} m: the fluid on the baffle's two sides lies {:.3} m apart, within the kernel's support 2h = {support:.3} m, so the two sides interact through it; make it at least {:.3} m thick or lower scheme.h_over_dx to {:.2}",
+                        b.thickness,
+                        b.thickness + dx,
+                        support - dx,
+                        0.5 * (b.thickness + dx) / dx
+                    ),
+                )
+            })
+            .collect()
+    }
+
+    /// A run that ends before its excitation starts.
+    fn settling_only_warning(&self) -> Option<(String, String)> {
         let (t, e) = (&self.time, &self.excitation);
         let start = match e.kind {
-            ExcitationKind::None => return Vec::new(),
+            ExcitationKind::None => return None,
             ExcitationKind::Sinusoid => ("time.settling", t.settling),
             ExcitationKind::Record => ("excitation.start", e.start.unwrap_or(t.settling)),
         };
         if start.1 < t.end {
-            return Vec::new();
+            return None;
         }
-        vec![(
+        Some((
             start.0.to_string(),
             format!(
                 "the excitation starts at {} s, not before time.end = {} s: this run is settling only, \
@@ -30,7 +63,7 @@ impl Case {
                 start.0,
                 t.end / 2.0
             ),
-        )]
+        ))
     }
 }
 

@@ -85,10 +85,16 @@ fn outputs_md_lists_the_columns_a_3d_run_writes() {
         .unwrap();
     assert!(st.success());
     let outputs = read("docs/outputs.md");
+    let mut snapshots: Vec<_> = std::fs::read_dir(out.join("particles"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "csv"))
+        .collect();
+    snapshots.sort();
     for (file, written) in [
         ("timeseries.csv", out.join("timeseries.csv")),
         ("gauges.csv", out.join("gauges.csv")),
-        ("particles/NNNNNN.csv", out.join("particles/000010.csv")),
+        ("particles/NNNNNN.csv", snapshots[1].clone()),
     ] {
         let row = outputs_md_row(&outputs, &format!("{file}` (3-D)"));
         assert_eq!(
@@ -208,6 +214,10 @@ fn check_is_quiet_on_the_shipped_cases_and_says_why_when_at_risk() {
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(out.contains("warning") && out.contains("\"keep\"") && out.contains("blew up"), "{out}");
     assert!(!out.contains("Keep") && !out.contains("Clamp"), "{out}");
+    // δ-SPH's default h = 2 dx reaches through the baffled tank's 0.04 m plate: said, with the fix.
+    let o = sloshsph().args(["check", "cases/baffled-tank.toml", "--set", "scheme.h_over_dx=2.0"]).output().unwrap();
+    let all = format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    assert!(all.contains("tank.baffles[0].thickness") && all.contains("0.060 m thick"), "{all}");
     // Twice the paper's step is beyond what the clamped scheme was shown stable at.
     let o = sloshsph().args(["check", "cases/ono2007-sloshing.toml", "--set", "time.dt=2.0e-3"]).output().unwrap();
     let out = String::from_utf8_lossy(&o.stdout);

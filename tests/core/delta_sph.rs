@@ -25,14 +25,15 @@ fn run(c: &Case, steps: usize) -> (Simulation, Vec<StepProbes>) {
 
 use common::mean;
 
-/// dx = 0.05 m (200 fluid particles), 2 s of settling with the case's damping. Over the last
+/// dx = 0.025 m (800 fluid particles), 2 s of settling with the case's damping. Over the last
 /// 0.2 s: the force on the left wall's particles within 1 % of ρgH²/2 = 1 225 N/m (measured
-/// +0.55 %), the integrated face pressure within 3 % (measured −1.6 %: the coarse column's
-/// pressure near the surface), the vertical forces on all walls within 1 % of the fluid's weight,
-/// and the gauge at the left wall within dx/4 of the fill level (measured −3.7 mm).
+/// +0.33 %; +0.20 % at 0.02 m, +0.04 % at 0.01 m), the face-pressure probe within 0.3 % of the
+/// wall-particle load (measured +0.02 %), the vertical forces on all walls within 1 % of the
+/// fluid's weight, and the gauge at the left wall within dx/4 of the fill level (measured −2.9 mm).
 #[test]
 fn settled_column_carries_the_hydrostatic_wall_load_and_keeps_its_level() {
-    let c = case(&["particles.spacing=0.05", "time.end=2.0", "excitation.kind=\"none\""]);
+    let dx = 0.025;
+    let c = case(&["particles.spacing=0.025", "time.end=2.0", "excitation.kind=\"none\""]);
     let steps = Resolved::of(&c).steps as usize;
     let (sim, probes) = run(&c, steps);
     let last = &probes[steps - (0.2 / Resolved::of(&c).dt) as usize..];
@@ -40,19 +41,22 @@ fn settled_column_carries_the_hydrostatic_wall_load_and_keeps_its_level() {
     let left = mean(last.iter().map(|p| -p.wall_force[0] as f64));
     assert!((left / hydro - 1.0).abs() < 0.01, "left-wall particle force {left} N/m against {hydro}");
     let nl = sim.layout.n_left;
-    let face = mean(last.iter().map(|p| p.wall_pressure[..nl].iter().map(|&x| x as f64).sum::<f64>() * 0.05));
-    assert!((face / hydro - 1.0).abs() < 0.03, "left-wall face-pressure load {face} N/m against {hydro}");
+    let face = mean(last.iter().map(|p| p.wall_pressure[..nl].iter().map(|&x| x as f64).sum::<f64>() * dx));
+    assert!(
+        (face / left - 1.0).abs() < 0.003,
+        "left-wall face-pressure load {face} N/m against the particle load {left}"
+    );
     let weight = sim.layout.fluid_mass() * 9.8;
     let down = mean(last.iter().map(|p| -p.wall_force.iter().skip(1).step_by(2).map(|&f| f as f64).sum::<f64>()));
     assert!((down / weight - 1.0).abs() < 0.01, "vertical force on the walls {down} N/m against the weight {weight}");
     let level = mean(last.iter().map(|p| p.gauges[0] as f64));
-    assert!((level - 0.5).abs() < 0.25 * 0.05, "settled level {level} m against the fill level 0.5 m");
+    assert!((level - 0.5).abs() < 0.25 * dx, "settled level {level} m against the fill level 0.5 m");
 }
 
 /// The first two forcing periods of the paper's resonant shaking (1 s of settling first), at
 /// dx = 0.05 and 0.025 m: the RMS difference between the gauge at the left wall (from the fill
 /// level) and linear potential flow, over the peak of the linear wave height, falls as dx halves
-/// and is below 10 % at 0.025 m (measured 5.2 % and 3.5 %).
+/// and is below 10 % at 0.025 m (measured 7.0 % and 4.4 %).
 #[test]
 fn wave_height_at_the_wall_converges_toward_linear_theory() {
     let omega = 5.311f64;
@@ -77,6 +81,30 @@ fn wave_height_at_the_wall_converges_toward_linear_theory() {
         .collect();
     let msg = format!("RMS(η − η_linear)/peak at dx = 0.05, 0.025 m: {errors:?}");
     assert!(errors[1] < errors[0] && errors[1] < 0.10, "{msg}");
+    eprintln!("{msg}");
+}
+
+/// Free sloshing at dx = 0.025 m: the case's resonant forcing (A = 9.3 mm) for two periods, then
+/// free to t = 10 s. Half a period after the forcing stops, the left-wall gauge's peak-to-peak
+/// height decays with ζ below 0.5 % (measured 0.34 %; with main's earlier δ-SPH defaults,
+/// h = 1.5 dx, α = 0.01 and viscous walls, 0.87 %), and its period lies within 1 % of
+/// 2π/ω₁ = 1.1824 s (measured +0.07 %).
+#[test]
+fn free_sloshing_decays_at_the_low_dissipation_rate() {
+    let c = case(&["particles.spacing=0.025", "excitation.duration=2.3662", "time.end=10.0"]);
+    let resolved = Resolved::of(&c);
+    let steps = resolved.steps as usize;
+    let (_, probes) = run(&c, steps);
+    let t1 = std::f64::consts::TAU / LinearTank::strip(&c).omega2(1).sqrt();
+    let from = c.time.settling + 2.3662 + 0.5 * t1;
+    let pts: Vec<(f64, f64)> = (0..steps)
+        .map(|k| ((k + 1) as f64 * resolved.dt, probes[k].gauges[0] as f64))
+        .filter(|&(t, _)| t >= from)
+        .collect();
+    let d = sloshsph::harmonics::free_decay(&pts, t1).expect("a free oscillation after the forcing");
+    let msg = format!("ζ = {:.3} %, period {:.4} s against 2π/ω₁ = {t1:.4} s", 100.0 * d.zeta_peaks, d.period);
+    assert!(d.zeta_peaks > 0.0 && d.zeta_peaks < 0.005, "{msg}");
+    assert!((d.period / t1 - 1.0).abs() < 0.01, "{msg}");
     eprintln!("{msg}");
 }
 

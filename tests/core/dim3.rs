@@ -29,12 +29,14 @@ fn run(c: &Case, steps: usize) -> (Simulation, Vec<StepProbes>) {
 use common::mean;
 
 /// The lab cylinder at D/dx = 16 (dx = 0.0625 m, 1 608 fluid particles), settled for 0.8 s,
-/// one period of resonant shaking (A = 4 mm), then free sloshing to 4.4 s.
+/// one period of resonant shaking (A = 4 mm), then free sloshing to 4.4 s. With h = 1.5 dx, not
+/// the default 2 dx: at this spacing a support of 4 dx would span half the depth.
 fn coarse_cylinder() -> Case {
     case(
         CYLINDER,
         &[
             "particles.spacing=0.0625",
+            "scheme.h_over_dx=1.5",
             "tank.height=0.625",
             "time.settling=0.8",
             "time.end=4.4",
@@ -118,10 +120,20 @@ fn cylinder_holds_the_water_its_fill_names() {
 /// The extruded paper tank at dx = 0.05 m (4 cells across z = 0.2 m), 1 s of settling: the
 /// integrated face pressure on the left wall's centre line within 3 % of ρgH²/2 per unit width
 /// (as the 2-D test: measured −0.2 %), and the floor load within 1.5 % of the weight (measured
-/// +0.9 %: the floor plate reaches under the side walls and takes their corner share).
+/// +0.9 %: the floor plate reaches under the side walls and takes their corner share). With h =
+/// 1.5 dx, not the default 2 dx, whose support of 4 dx would span 40 % of the depth here.
 #[test]
 fn box_column_carries_the_hydrostatic_wall_load() {
-    let c = case(BOX, &["particles.spacing=0.05", "tank.depth_z=0.2", "time.end=1.0", "excitation.kind=\"none\""]);
+    let c = case(
+        BOX,
+        &[
+            "particles.spacing=0.05",
+            "scheme.h_over_dx=1.5",
+            "tank.depth_z=0.2",
+            "time.end=1.0",
+            "excitation.kind=\"none\"",
+        ],
+    );
     let steps = Resolved::of(&c).steps as usize;
     let (sim, probes) = run(&c, steps);
     let last = &probes[steps - (0.2 / Resolved::of(&c).dt) as usize..];

@@ -116,7 +116,7 @@ fn hydrostatic_density((case, r): (&Case, &Resolved), pos: &[Vector], kind: &[u3
 /// that leaves it stops the run with an error.
 pub fn grid(case: &Case, r: &Resolved, reach: u32) -> GridGeometry {
     let support = 2.0 * r.h;
-    let outer = case.tank.wall_layers as f64 * case.particles.spacing;
+    let outer = case.wall_layers() as f64 * case.particles.spacing;
     let top = match case.tank.top {
         Top::Roof => case.tank.height + outer + support,
         Top::Open => 2.0 * case.tank.height + outer + support,

@@ -32,7 +32,7 @@ impl Sites {
             dx,
             nx: (case.tank.width / dx).round() as i64,
             ny: (case.tank.height / dx).round() as i64,
-            layers: case.tank.wall_layers as i64,
+            layers: case.wall_layers() as i64,
             pos: Vec::new(),
             kind: Vec::new(),
         }

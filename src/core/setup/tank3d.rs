@@ -85,7 +85,7 @@ impl Lattice {
             ny: n(case.tank.height),
             nz: n(case.tank.depth_z()),
             nf: n(case.fluid.depth),
-            layers: case.tank.wall_layers as i64,
+            layers: case.wall_layers() as i64,
             radius: case.tank.radius(),
             roof: case.tank.top == Top::Roof,
         }
