@@ -8,7 +8,7 @@
 //! (less the settling damping c vᵢ while the case settles); where a pair has a wall on either
 //! side, the fluid's pressure enters as max(p, 0) (walls push, never pull: a free-surface
 //! particle's small negative pressure would draw it into the wall) and Π is scaled by
-//! `scheme.wall_viscosity` (1 by default; 0: free-slip walls); with Monaghan's Π = −α h c₀ (vᵢⱼ·xᵢⱼ) / ((r² + 0.01 h²) ρ̄ᵢⱼ) for approaching pairs, the
+//! `scheme.wall_viscosity` (0 by default: free-slip walls; 1: as between fluid particles); with Monaghan's Π = −α h c₀ (vᵢⱼ·xᵢⱼ) / ((r² + 0.01 h²) ρ̄ᵢⱼ) for approaching pairs, the
 //! walls at rest (v = 0) with their extrapolated pressure and density (`wall_pressure`), and the
 //! density diffusion of Fourtakas et al. (2019), which leaves the hydrostatic density difference
 //! ρᴴⱼᵢ = (ρ0/c₀²) f·(xⱼ − xᵢ) of the body force f alone, so that a still tank stays still.
