@@ -128,14 +128,14 @@ pub fn bench(base: &LoadedCase, opts: &BenchOptions) -> Result<Vec<BenchRow>, St
             {
                 let est = setup_n as f64 * (opts.warmup + opts.steps) as f64 / rate;
                 if est > opts.cpu_limit_s {
-                    eprintln!(
+                    crate::note!(
                         "cpu k = {k}: {setup_n} particles skipped (estimated {est:.0} s > {:.0} s)",
                         opts.cpu_limit_s
                     );
                     break;
                 }
             }
-            eprintln!(
+            crate::note!(
                 "{} k = {k}: {setup_n} particles, {} + {} steps …",
                 if which == BenchBackend::Cpu { "cpu" } else { "gpu" },
                 opts.warmup,
@@ -145,7 +145,7 @@ pub fn bench(base: &LoadedCase, opts: &BenchOptions) -> Result<Vec<BenchRow>, St
             row.factor = k;
             row.mean_neighbours = crate::cores::of(&case).mean_neighbours(&case);
             last_rate = Some(row.particle_steps_per_second);
-            eprintln!(
+            crate::note!(
                 "  {:.3e} particle-steps/s, {:.1} ns per particle-step, {:.2} ms per step",
                 row.particle_steps_per_second,
                 row.ns_per_particle_step,

@@ -232,14 +232,14 @@ impl Drop for JoinedPool {
 /// Prints the case's warnings.
 fn load_case(path: &std::path::Path, set: &[String]) -> Result<sloshsph_case::LoadedCase, ExitCode> {
     let loaded = Case::load(path, set).map_err(|e| {
-        eprintln!("error: {e}");
+        crate::note!("error: {e}");
         ExitCode::from(exit::BAD_INPUT)
     })?;
     for w in loaded.warnings() {
-        eprintln!("warning: {w}");
+        crate::note!("warning: {w}");
     }
     for (field, message) in loaded.case.warnings() {
-        eprintln!("warning: {}: {field}: {message}", path.display());
+        crate::note!("warning: {}: {field}: {message}", path.display());
     }
     Ok(loaded)
 }
@@ -250,14 +250,14 @@ fn thread_count(threads: Option<usize>) -> Result<usize, ExitCode> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let n = threads.unwrap_or(cores);
     if n == 0 || n > 4 * cores {
-        eprintln!("error: --threads {n} is not allowed: from 1 to {} (4 × the {cores} cores)", 4 * cores);
+        crate::note!("error: --threads {n} is not allowed: from 1 to {} (4 × the {cores} cores)", 4 * cores);
         return Err(ExitCode::from(exit::BAD_INPUT));
     }
     Ok(n)
 }
 
 fn fail(code: u8, message: impl std::fmt::Display) -> ExitCode {
-    eprintln!("error: {message}");
+    crate::note!("error: {message}");
     ExitCode::from(code)
 }
 
@@ -268,14 +268,14 @@ fn fail(code: u8, message: impl std::fmt::Display) -> ExitCode {
 fn install_signal_handler() {
     let handler = || {
         if crate::run::STOP.swap(true, std::sync::atomic::Ordering::SeqCst) {
-            eprintln!("second interrupt: exiting now (resume from the last checkpoint, if any)");
+            crate::note!("second interrupt: exiting now (resume from the last checkpoint, if any)");
             // SAFETY: _exit ends the process without running exit handlers or destructors,
             // which could run while the other threads still use the libraries they tear down.
             unsafe { libc::_exit(exit::INTERRUPTED as i32) };
         }
     };
     if let Err(e) = ctrlc::set_handler(handler) {
-        eprintln!("warning: cannot catch Ctrl-C / SIGTERM ({e}); an interrupted run will not checkpoint");
+        crate::note!("warning: cannot catch Ctrl-C / SIGTERM ({e}); an interrupted run will not checkpoint");
     }
 }
 
@@ -312,10 +312,10 @@ pub fn main() -> ExitCode {
         Command::Adapters => {
             let list = crate::cores::of_dim(2).adapters();
             if list.is_empty() {
-                println!("wgpu sees no adapter; the CPU backend (--backend cpu) still runs");
+                crate::say!("wgpu sees no adapter; the CPU backend (--backend cpu) still runs");
             }
             for a in list {
-                println!("{a}");
+                crate::say!("{a}");
             }
             ExitCode::SUCCESS
         }
@@ -325,7 +325,7 @@ pub fn main() -> ExitCode {
             let out = out.unwrap_or_else(|| PathBuf::from("compare"));
             match crate::compare::compare(&run_dirs, &out) {
                 Ok(p) => {
-                    println!("wrote {}", p.display());
+                    crate::say!("wrote {}", p.display());
                     ExitCode::SUCCESS
                 }
                 Err(e) => fail(exit::BAD_INPUT, e),
@@ -333,7 +333,7 @@ pub fn main() -> ExitCode {
         }
         Command::Report { run_dir } => match report_in(&run_dir) {
             Ok(p) => {
-                println!("wrote {}", p.display());
+                crate::say!("wrote {}", p.display());
                 ExitCode::SUCCESS
             }
             Err((code, e)) => fail(code, e),
@@ -377,7 +377,7 @@ fn cmd_run(
         Ok(s) if s.status == "completed" => {
             if report {
                 match report_in(&opts.out_dir) {
-                    Ok(p) => eprintln!("report: {}", p.display()),
+                    Ok(p) => crate::note!("report: {}", p.display()),
                     Err((code, e)) => {
                         return fail(code, format!("the run completed but its report failed: {e}"));
                     }
@@ -400,7 +400,7 @@ fn cmd_check(CheckArgs { case, set, gpu, adapter }: CheckArgs) -> ExitCode {
     let gpu_adapter = (gpu || adapter.is_some()).then_some(adapter.as_deref());
     match crate::check::check(&loaded, gpu_adapter) {
         Ok(text) => {
-            print!("{text}");
+            crate::console::out_text(&text);
             ExitCode::SUCCESS
         }
         Err(e) => fail(exit::BAD_INPUT, e),
@@ -445,8 +445,8 @@ fn cmd_bench(
     let opts = BenchOptions { backends, factors, steps, warmup, out, adapter, workgroup, cpu_limit_s: cpu_limit };
     match pool.install(|| bench(&loaded, &opts)) {
         Ok(rows) => {
-            print!("{}", table(&rows));
-            println!("wrote {} and {}", opts.out.display(), opts.out.with_extension("svg").display());
+            crate::console::out_text(&table(&rows));
+            crate::say!("wrote {} and {}", opts.out.display(), opts.out.with_extension("svg").display());
             ExitCode::SUCCESS
         }
         Err(e) if e.contains("adapter") => {
@@ -482,7 +482,7 @@ fn cmd_study(study: Study) -> ExitCode {
     let out = out.unwrap_or_else(|| PathBuf::from(format!("{}-spacing", loaded.case.output.directory)));
     match crate::study::spacing(&loaded, &factors, &out, &backend, force, quiet) {
         Ok(p) => {
-            println!("wrote {}", p.display());
+            crate::say!("wrote {}", p.display());
             ExitCode::SUCCESS
         }
         Err(e) => fail(exit::FAILED, e),

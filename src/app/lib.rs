@@ -16,6 +16,7 @@ pub mod checkpoint;
 pub mod checksum;
 pub mod cli;
 pub mod compare;
+pub mod console;
 pub mod cores;
 pub mod design;
 pub mod exit;

@@ -225,7 +225,7 @@ impl<'a> Run<'a> {
 
     fn say(&self, s: String) {
         if !self.opts.quiet {
-            eprintln!("{s}");
+            crate::note!("{s}");
         }
     }
 
@@ -668,7 +668,7 @@ impl Progress {
                 if last.elapsed().as_secs_f64() > 2.0 || n == *steps {
                     *last = Instant::now();
                     let rate = n as f64 / started.elapsed().as_secs_f64();
-                    eprintln!(
+                    crate::note!(
                         "  t = {t:7.3} s  step {n:>8}/{steps}  {:5.1}%  {rate:8.0} steps/s  ETA {:6.1} s",
                         100.0 * n as f64 / *steps as f64,
                         (*steps - n) as f64 / rate

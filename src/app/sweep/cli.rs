@@ -100,7 +100,7 @@ impl SweepBackend {
 }
 
 fn fail(code: u8, m: impl std::fmt::Display) -> ExitCode {
-    eprintln!("error: {m}");
+    crate::note!("error: {m}");
     ExitCode::from(code)
 }
 
@@ -111,7 +111,7 @@ pub fn main(args: SweepArgs) -> ExitCode {
         Some(SweepAction::Collect { dir }) => match super::collect::collect(&dir) {
             Ok(paths) => {
                 for p in paths {
-                    println!("wrote {}", p.display());
+                    crate::say!("wrote {}", p.display());
                 }
                 ExitCode::SUCCESS
             }
@@ -129,7 +129,7 @@ fn run_one(dir: &Path, index: usize, threads: Option<usize>, backend: SweepBacke
         return fail(EXIT_BAD_INPUT, "--threads must be at least 1");
     }
     if let Err(e) = ctrlc::set_handler(|| crate::run::STOP.store(true, std::sync::atomic::Ordering::SeqCst)) {
-        eprintln!("warning: cannot catch Ctrl-C / SIGTERM ({e}); an interrupted run will not checkpoint");
+        crate::note!("warning: cannot catch Ctrl-C / SIGTERM ({e}); an interrupted run will not checkpoint");
     }
     match super::run_one(dir, index, threads, backend.choice()) {
         Ok(o) => ExitCode::from(o.exit_code()),
@@ -151,7 +151,7 @@ fn sweep(args: SweepArgs) -> ExitCode {
     if args.jobs == Some(0) || args.threads == Some(0) || args.max_running == Some(0) {
         return fail(EXIT_BAD_INPUT, "--jobs, --threads and --max-running must be at least 1");
     }
-    eprintln!(
+    crate::note!(
         "sweep {}: {} points in {} (manifest {})",
         m.name,
         m.points.len(),
@@ -160,7 +160,7 @@ fn sweep(args: SweepArgs) -> ExitCode {
     );
     if args.prepare_only {
         for p in &m.points {
-            println!("{:3} {} {}", p.index, p.dir, p.overrides.join(" "));
+            crate::say!("{:3} {} {}", p.index, p.dir, p.overrides.join(" "));
         }
         return ExitCode::SUCCESS;
     }
@@ -187,12 +187,12 @@ fn local(out: &Path, m: &Manifest, args: &SweepArgs, exe: PathBuf) -> ExitCode {
         Err(e) => return fail(EXIT_FAILED, e),
     };
     if super::local::stopped() || t.interrupted > 0 {
-        eprintln!("sweep interrupted: run the same command again to continue (finished points are kept)");
+        crate::note!("sweep interrupted: run the same command again to continue (finished points are kept)");
         return ExitCode::from(EXIT_INTERRUPTED);
     }
-    eprintln!("sweep done: {} completed ({} before), {} failed", t.skipped + t.completed, t.skipped, t.failed);
+    crate::note!("sweep done: {} completed ({} before), {} failed", t.skipped + t.completed, t.skipped, t.failed);
     match super::collect::collect(out) {
-        Ok(paths) => paths.iter().for_each(|p| println!("wrote {}", p.display())),
+        Ok(paths) => paths.iter().for_each(|p| crate::say!("wrote {}", p.display())),
         Err(e) => return fail(EXIT_FAILED, format!("collect: {e}")),
     }
     if t.failed > 0 { ExitCode::from(EXIT_FAILED) } else { ExitCode::SUCCESS }
@@ -204,14 +204,14 @@ fn slurm(out: &Path, m: &Manifest, args: &SweepArgs, exe: PathBuf) -> ExitCode {
         Err(e) => return fail(EXIT_FAILED, e),
     };
     for n in notes {
-        eprintln!("note: {n}");
+        crate::note!("note: {n}");
     }
     let states = super::states(out, m);
     let todo: Vec<usize> = (0..m.points.len())
         .filter(|&i| states[i].needs_run() && !tasks.get(&i).is_some_and(|s| super::slurm::active(s)))
         .collect();
     if todo.is_empty() {
-        println!(
+        crate::say!(
             "nothing to submit: every point is done, failed, queued or running (sloshsph sweep status {})",
             out.display()
         );
@@ -228,8 +228,8 @@ fn slurm(out: &Path, m: &Manifest, args: &SweepArgs, exe: PathBuf) -> ExitCode {
     };
     match super::slurm::submit(out, m, &todo, &opts) {
         Ok(s) => {
-            println!("submitted job {} (array {}, script {})", s.job_id, s.array, s.script);
-            println!(
+            crate::say!("submitted job {} (array {}, script {})", s.job_id, s.array, s.script);
+            crate::say!(
                 "watch it with `sloshsph sweep status {}`, then `sloshsph sweep collect {}`",
                 out.display(),
                 out.display()
@@ -252,12 +252,12 @@ fn status(dir: &Path) -> ExitCode {
         *counts.entry(s.name()).or_default() += 1;
         let slurm = tasks.get(&i).map(|t| format!("  slurm: {t}")).unwrap_or_default();
         let why = if let State::Failed(w) = s { format!("  ({w})") } else { String::new() };
-        println!("{i:3}  {:<40} {:<11}{slurm}{why}", m.points[i].label, s.name());
+        crate::say!("{i:3}  {:<40} {:<11}{slurm}{why}", m.points[i].label, s.name());
     }
     for n in notes {
-        println!("note: {n}");
+        crate::say!("note: {n}");
     }
     let line: Vec<String> = counts.iter().map(|(k, v)| format!("{v} {k}")).collect();
-    println!("{} points: {}", m.points.len(), line.join(", "));
+    crate::say!("{} points: {}", m.points.len(), line.join(", "));
     ExitCode::SUCCESS
 }

@@ -53,7 +53,7 @@ pub fn run(dir: &Path, m: &Manifest, opts: &LocalOptions) -> Result<Tally, Strin
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let jobs = opts.jobs.max(1).min(todo.len().max(1));
     let threads = opts.threads.unwrap_or((cores / jobs).max(1));
-    eprintln!(
+    crate::note!(
         "sweep {}: {} points, {} completed before, {} failed before, {} to run: {jobs} at a time with {threads} thread(s) each ({cores} cores)",
         m.name,
         m.points.len(),
@@ -157,7 +157,7 @@ fn progress(m: &Manifest, t: &Tally, running: usize, started: &Instant, i: usize
     } else {
         String::new()
     };
-    eprintln!(
+    crate::note!(
         "[{finished}/{}] point {i:03} ({}) {what} — {} completed, {} failed, {running} running, {:.1} s elapsed{eta}",
         t.total,
         m.points[i].label,
@@ -176,7 +176,7 @@ fn install_handler() {
         }
     });
     if let Err(e) = res {
-        eprintln!("warning: cannot catch Ctrl-C / SIGTERM ({e}): an interrupted sweep will not checkpoint its runs");
+        crate::note!("warning: cannot catch Ctrl-C / SIGTERM ({e}): an interrupted sweep will not checkpoint its runs");
     }
 }
 

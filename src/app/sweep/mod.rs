@@ -74,7 +74,7 @@ pub fn run_one(dir: &Path, index: usize, threads: usize, backend: BackendChoice)
     let run_dir = m.run_dir(dir, index);
     let state = manifest::state(&run_dir);
     let opts = RunOptions { out_dir: run_dir.clone(), force: true, quiet: false, threads, backend };
-    eprintln!("point {index} ({}): {} in {}", point.label, state.name(), run_dir.display());
+    crate::note!("point {index} ({}): {} in {}", point.label, state.name(), run_dir.display());
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.max(1))
         .build()
@@ -97,7 +97,7 @@ pub fn run_one(dir: &Path, index: usize, threads: usize, backend: BackendChoice)
         Ok(s) if s.status == "completed" => Ok(Outcome::Completed),
         Ok(s) if s.status == "interrupted" => Ok(Outcome::Interrupted),
         Ok(s) => {
-            eprintln!("point {index} failed: {}", s.message.unwrap_or_default());
+            crate::note!("point {index} failed: {}", s.message.unwrap_or_default());
             Ok(Outcome::Failed)
         }
         Err(e @ RunError::BadInput(_)) => Err(bad(e.to_string())),
