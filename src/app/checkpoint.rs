@@ -12,7 +12,6 @@
 use serde::{Deserialize, Serialize};
 use sloshsph_case::Case;
 use sloshsph_facade::StateBytes;
-use std::io::Read;
 use std::path::Path;
 
 pub const FILE: &str = "checkpoint.bin";
@@ -114,18 +113,9 @@ pub fn decode(name: &str, data: &[u8]) -> Result<(Header, StateBytes), String> {
 /// `decode`.
 pub fn read(path: &Path) -> Result<(Header, StateBytes), String> {
     let name = path.display().to_string();
-    let meta = std::fs::metadata(path)
-        .map_err(|e| format!("cannot read {name}: {e} (is this a run directory with a checkpoint?)"))?;
     let cap = MAX_HEADER + 24 + sloshsph_case::validate::MAX_PARTICLES as u64 * MAX_PARTICLE_BYTES as u64;
-    if !meta.is_file() {
-        return Err(format!("{name}: not a regular file"));
-    }
-    if meta.len() > cap {
-        return Err(format!("{name}: {} bytes, more than a checkpoint of the largest case ({cap})", meta.len()));
-    }
-    let mut data = Vec::with_capacity(meta.len() as usize);
-    std::fs::File::open(path)
-        .and_then(|f| f.take(cap + 1).read_to_end(&mut data))
-        .map_err(|e| format!("cannot read {name}: {e}"))?;
+    let data = sloshsph_case::bounded::read_bytes(path, cap).map_err(|e| {
+        format!("{name}: {e} (a checkpoint is a regular file no larger than that of the largest case)")
+    })?;
     decode(&name, &data)
 }

@@ -41,10 +41,7 @@ pub struct PeriodPeaks {
 impl RunSeries {
     /// Reads RUN_DIR/summary.json and RUN_DIR/timeseries.csv.
     pub fn load(dir: &Path) -> Result<Self, String> {
-        let text = std::fs::read_to_string(dir.join("summary.json"))
-            .map_err(|e| format!("cannot read {}/summary.json: {e}", dir.display()))?;
-        let summary: serde_json::Value =
-            serde_json::from_str(&text).map_err(|e| format!("{}/summary.json: {e}", dir.display()))?;
+        let summary = crate::run_files::read_json(&dir.join("summary.json"))?;
         let case: Case = serde_json::from_value(summary["case"].clone())
             .map_err(|e| format!("{}/summary.json: case: {e}", dir.display()))?;
         let rows: Vec<TimeseriesRow> = crate::run_files::read_csv(&dir.join("timeseries.csv"))?;

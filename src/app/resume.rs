@@ -8,7 +8,6 @@ use crate::output::Pending;
 use crate::run_dir::RunDir;
 use sloshsph_case::{Case, LoadedCase};
 use sloshsph_facade::StateBytes;
-use std::io::Read;
 use std::path::Path;
 
 /// A validated resume: the directory (locked), the case to continue and the checkpoint.
@@ -71,8 +70,7 @@ pub fn plan(dir: &Path, overrides: &[String]) -> Result<ResumePlan, RunError> {
 
 /// The error for a directory without a checkpoint: a completed run says so.
 fn no_checkpoint(dir: &Path) -> String {
-    let summary: Option<serde_json::Value> =
-        std::fs::read_to_string(dir.join("summary.json")).ok().and_then(|t| serde_json::from_str(&t).ok());
+    let summary = crate::run_files::read_json(&dir.join("summary.json")).ok();
     match summary {
         Some(s) if s["status"] == "completed" => format!(
             "the run in {} completed (step {} of {}): there is nothing to resume; start a new run for a longer time",
@@ -189,10 +187,8 @@ fn check_csv(dir: &Path, rel: &str, len: u64, hash: u64, rd: &RunDir) -> Result<
             meta.len()
         )));
     }
-    let mut prefix = Vec::with_capacity(len as usize);
-    std::fs::File::open(&path)
-        .and_then(|f| f.take(len).read_to_end(&mut prefix))
-        .map_err(|e| RunError::Io(format!("cannot read {}: {e}", path.display())))?;
+    let prefix = sloshsph_case::bounded::read_prefix(&path, len)
+        .map_err(|e| RunError::Io(format!("{}: {e}", path.display())))?;
     if crate::checksum::fnv1a(&prefix) != hash {
         return Err(bad(format!(
             "cannot resume: the first {len} bytes of {} differ from those the checkpoint recorded: the file was changed",

@@ -98,7 +98,7 @@ fn read_manifest(dir: &Path) -> Result<Option<Manifest>, RunError> {
         }
         Ok(_) => {}
     }
-    let text = fs::read_to_string(&path).map_err(|e| RunError::Io(format!("cannot read {}: {e}", path.display())))?;
+    let text = crate::run_files::read_text(&path, sloshsph_case::bounded::MAX_JSON_BYTES).map_err(RunError::BadInput)?;
     let m: Manifest = serde_json::from_str(&text)
         .map_err(|e| RunError::BadInput(format!("{}: not a sloshsph manifest ({e})", path.display())))?;
     if let Some(bad) = m.files.iter().find(|f| !safe_relative(f)) {

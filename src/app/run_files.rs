@@ -26,9 +26,23 @@ pub enum SnapKind {
     Wall,
 }
 
+/// The text of a file the program reads back, through the bounded reader (regular files only,
+/// at most `cap` bytes); the error names the file.
+pub fn read_text(path: &Path, cap: u64) -> Result<String, String> {
+    sloshsph_case::bounded::read_text(path, cap).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// A JSON file the program wrote (summary.json, sweep.json), read back bounded.
+pub fn read_json(path: &Path) -> Result<serde_json::Value, String> {
+    let text = read_text(path, sloshsph_case::bounded::MAX_JSON_BYTES)?;
+    serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
 /// Rows of a CSV file with a header; errors name the file and row.
 pub fn read_csv<T: serde::de::DeserializeOwned>(path: &Path) -> Result<Vec<T>, String> {
-    let mut r = csv::Reader::from_path(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let bytes = sloshsph_case::bounded::read_bytes(path, sloshsph_case::bounded::MAX_CSV_BYTES)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut r = csv::Reader::from_reader(bytes.as_slice());
     r.deserialize()
         .enumerate()
         .map(|(i, row)| row.map_err(|e| format!("{}: row {}: {e}", path.display(), i + 2)))

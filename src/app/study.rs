@@ -35,8 +35,7 @@ pub fn refine(case: &Case, k: u32) -> Result<Case, String> {
 
 fn read_rows(dir: &Path) -> Result<Vec<TimeseriesRow>, String> {
     let path = dir.join("timeseries.csv");
-    let mut r = csv::Reader::from_path(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    r.deserialize().map(|row| row.map_err(|e| format!("{}: {e}", path.display()))).collect()
+    crate::run_files::read_csv(&path)
 }
 
 /// Runs the study; returns the path of spacing.md.

@@ -4,6 +4,7 @@
 //! (`resolved`), ground-motion records (`records`) and the excitation they and the sinusoids
 //! give (`excitation`). docs/case-format.md describes the file field by field.
 
+pub mod bounded;
 pub mod error;
 pub mod excitation;
 pub mod lines;

@@ -86,7 +86,7 @@ impl Record {
     /// acceleration; the time is the first column. `units` applies to CSV (AT2 and K-NET say theirs).
     pub fn read(path: &Path, format: RecordFormat, column: Option<&str>, units: Units) -> Result<Record, RecordError> {
         let file = path.display().to_string();
-        let text = read_regular_text(path, 512 << 20).map_err(|message| RecordError {
+        let text = read_regular_text(path, crate::bounded::MAX_RECORD_BYTES).map_err(|message| RecordError {
             file: file.clone(),
             line: None,
             message,
@@ -99,26 +99,9 @@ impl Record {
     }
 }
 
-/// Reads a text file of at most `cap` bytes: only a regular file (a FIFO or a device such as
-/// /dev/zero is refused before it is opened, so that it cannot block or stream forever), and
-/// never more than `cap` bytes, whatever its reported size.
+/// Reads a text file of at most `cap` bytes (see `crate::bounded`).
 pub fn read_regular_text(path: &Path, cap: u64) -> Result<String, String> {
-    use std::io::Read;
-    let meta = std::fs::metadata(path).map_err(|e| format!("cannot read: {e}"))?;
-    if !meta.is_file() {
-        return Err("not a regular file (a directory, FIFO or device is refused)".into());
-    }
-    if meta.len() > cap {
-        return Err(format!("{} bytes: larger than the {} MiB allowed", meta.len(), cap >> 20));
-    }
-    let mut bytes = Vec::with_capacity(meta.len() as usize);
-    std::fs::File::open(path)
-        .and_then(|f| f.take(cap + 1).read_to_end(&mut bytes))
-        .map_err(|e| format!("cannot read: {e}"))?;
-    if bytes.len() as u64 > cap {
-        return Err(format!("larger than the {} MiB allowed", cap >> 20));
-    }
-    String::from_utf8(bytes).map_err(|e| format!("cannot read as text: {e}"))
+    crate::bounded::read_text(path, cap)
 }
 
 fn err(file: &str, line: usize, message: impl Into<String>) -> RecordError {

@@ -136,11 +136,7 @@ fn pressure_scale<'a>(snaps: impl Iterator<Item = &'a [SnapRow]>) -> ColourScale
 
 /// Writes RUN_DIR/report/; returns the path of report.md.
 pub fn report(run_dir: &Path) -> Result<PathBuf, String> {
-    let summary: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(run_dir.join("summary.json"))
-            .map_err(|e| format!("cannot read {}/summary.json: {e}", run_dir.display()))?,
-    )
-    .map_err(|e| format!("{}/summary.json: {e}", run_dir.display()))?;
+    let summary = crate::run_files::read_json(&run_dir.join("summary.json"))?;
     let case: Case = serde_json::from_value(summary["case"].clone()).map_err(|e| format!("summary.json: case: {e}"))?;
     let rows: Vec<TimeseriesRow> = read_csv(&run_dir.join("timeseries.csv"))?;
     if rows.is_empty() {

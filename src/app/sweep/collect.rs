@@ -54,8 +54,7 @@ fn columns(prefix: &str, q: Option<&Quantities>) -> Vec<(String, String)> {
 fn read_row(dir: &Path, m: &Manifest, index: usize) -> Row {
     let run = m.run_dir(dir, index);
     let state = manifest::state(&run);
-    let v: Option<serde_json::Value> =
-        std::fs::read_to_string(run.join("summary.json")).ok().and_then(|t| serde_json::from_str(&t).ok());
+    let v = crate::run_files::read_json(&run.join("summary.json")).ok();
     let case = v.as_ref().and_then(|v| serde_json::from_value(v["case"].clone()).ok());
     let design = v.as_ref().and_then(|v| serde_json::from_value(v["design"].clone()).ok());
     let steps = v.as_ref().and_then(|v| v["steps_planned"].as_u64()).unwrap_or(0);

@@ -70,8 +70,8 @@ pub fn fnv1a(bytes: &[u8]) -> String {
 
 impl Manifest {
     pub fn from_sweep(sweep: &Sweep, points: Vec<Point>) -> Result<Manifest, String> {
-        let case =
-            std::fs::read(&sweep.case_file).map_err(|e| format!("cannot read {}: {e}", sweep.case_file.display()))?;
+        let case = sloshsph_case::bounded::read_bytes(&sweep.case_file, sloshsph_case::validate::MAX_CASE_BYTES)
+            .map_err(|e| format!("{}: {e}", sweep.case_file.display()))?;
         Ok(Manifest {
             version: VERSION,
             name: sweep.spec.name.clone(),
@@ -87,8 +87,8 @@ impl Manifest {
 
     pub fn read(dir: &Path) -> Result<Manifest, String> {
         let path = dir.join(FILE);
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| format!("cannot read {}: {e} (is {} a sweep directory?)", path.display(), dir.display()))?;
+        let text = sloshsph_case::bounded::read_text(&path, sloshsph_case::bounded::MAX_JSON_BYTES)
+            .map_err(|e| format!("{}: {e} (is {} a sweep directory?)", path.display(), dir.display()))?;
         let m: Manifest = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
         if m.version != VERSION {
             return Err(format!("{}: version {} (this build reads {VERSION})", path.display(), m.version));
@@ -160,8 +160,7 @@ impl Manifest {
 pub fn state(run_dir: &Path) -> State {
     let summary = run_dir.join("summary.json");
     let mut interrupted = false;
-    if let Ok(text) = std::fs::read_to_string(&summary)
-        && let Ok(v) = serde_json::from_str::<serde_json::Value>(&text)
+    if let Ok(v) = crate::run_files::read_json(&summary)
     {
         match v["status"].as_str() {
             Some("completed") => return State::Completed,

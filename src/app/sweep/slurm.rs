@@ -41,7 +41,7 @@ pub fn submissions(dir: &Path) -> Result<Vec<Submission>, String> {
     if !p.exists() {
         return Ok(vec![]);
     }
-    let text = std::fs::read_to_string(&p).map_err(|e| format!("cannot read {}: {e}", p.display()))?;
+    let text = crate::run_files::read_text(&p, sloshsph_case::bounded::MAX_JSON_BYTES)?;
     serde_json::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))
 }
 

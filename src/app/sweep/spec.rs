@@ -114,8 +114,8 @@ pub struct Sweep {
 impl Sweep {
     pub fn load(path: &Path) -> Result<Sweep, SpecError> {
         let name = path.display().to_string();
-        let text =
-            std::fs::read_to_string(path).map_err(|e| SpecError(format!("{name}: cannot read the sweep file: {e}")))?;
+        let text = sloshsph_case::bounded::read_text(path, sloshsph_case::validate::MAX_CASE_BYTES)
+            .map_err(|e| SpecError(format!("{name}: cannot read the sweep file: {e}")))?;
         let spec: SweepFile = toml::from_str(&text).map_err(|e| {
             let line = e.span().map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
             SpecError(format!("{name}{}: {}", line.map(|l| format!(":{l}")).unwrap_or_default(), e.message()))
