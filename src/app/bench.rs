@@ -160,7 +160,7 @@ pub fn bench(base: &LoadedCase, opts: &BenchOptions) -> Result<Vec<BenchRow>, St
 }
 
 fn write_csv(path: &Path, rows: &[BenchRow], pass_names: &[&str]) -> Result<(), String> {
-    let mut w = csv::Writer::from_path(path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
+    let mut w = csv::Writer::from_writer(Vec::new());
     let mut header: Vec<String> = [
         "backend",
         "device",
@@ -204,7 +204,9 @@ fn write_csv(path: &Path, rows: &[BenchRow], pass_names: &[&str]) -> Result<(), 
         }
         w.write_record(&rec).map_err(|e| e.to_string())?;
     }
-    w.flush().map_err(|e| e.to_string())
+    let bytes = w.into_inner().map_err(|e| e.to_string())?;
+    // A new file, created exclusively and never through a link.
+    crate::exclusive::write_new(path, &bytes)
 }
 
 fn write_plot(path: &Path, rows: &[BenchRow]) -> Result<(), String> {
@@ -217,48 +219,57 @@ fn write_plot(path: &Path, rows: &[BenchRow]) -> Result<(), String> {
     let (x0, x1) = (xs.iter().cloned().fold(f64::MAX, f64::min) / 1.5, xs.iter().cloned().fold(0.0, f64::max) * 1.5);
     let (y0, y1) = (ys.iter().cloned().fold(f64::MAX, f64::min) / 2.0, ys.iter().cloned().fold(0.0, f64::max) * 2.0);
     plot::ensure_font();
-    let root = SVGBackend::new(path, (800, 560)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| e.to_string())?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption("sloshsph: time per step against particle count", ("sans-serif", 22))
-        .margin(16)
-        .x_label_area_size(48)
-        .y_label_area_size(72)
-        // Ticks of our own: plotters' log ticks repeat labels and leave a range inside one decade
-        // (two sizes) without any.
-        .build_cartesian_2d(
-            (x0..x1).log_scale().with_key_points(plot::log_ticks(x0, x1)),
-            (y0..y1).log_scale().with_key_points(plot::log_ticks(y0, y1)),
-        )
-        .map_err(|e| e.to_string())?;
-    let (xl, yl) = (plot::log_tick_label, plot::log_tick_label);
-    chart
-        .configure_mesh()
-        .x_desc("particles")
-        .y_desc("wall time per step (s)")
-        .x_label_formatter(&|v| xl(*v))
-        .y_label_formatter(&|v| yl(*v))
-        .draw()
-        .map_err(|e| e.to_string())?;
-    for (name, color) in [("cpu", RED), ("gpu", BLUE)] {
-        let pts: Vec<(f64, f64)> = rows
-            .iter()
-            .filter(|r| r.backend == name)
-            .map(|r| (r.particles as f64, r.wall_seconds / r.steps as f64))
-            .collect();
-        if pts.is_empty() {
-            continue;
-        }
-        let label = rows.iter().find(|r| r.backend == name).map(|r| r.device.clone()).unwrap_or_default();
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (800, 560)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption("sloshsph: time per step against particle count", ("sans-serif", 22))
+            .margin(16)
+            .x_label_area_size(48)
+            .y_label_area_size(72)
+            // Ticks of our own: plotters' log ticks repeat labels and leave a range inside one decade
+            // (two sizes) without any.
+            .build_cartesian_2d(
+                (x0..x1).log_scale().with_key_points(plot::log_ticks(x0, x1)),
+                (y0..y1).log_scale().with_key_points(plot::log_ticks(y0, y1)),
+            )
+            .map_err(|e| e.to_string())?;
+        let (xl, yl) = (plot::log_tick_label, plot::log_tick_label);
         chart
-            .draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
-            .map_err(|e| e.to_string())?
-            .label(label)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
-        chart.draw_series(pts.iter().map(|&p| Circle::new(p, 4, color.filled()))).map_err(|e| e.to_string())?;
+            .configure_mesh()
+            .x_desc("particles")
+            .y_desc("wall time per step (s)")
+            .x_label_formatter(&|v| xl(*v))
+            .y_label_formatter(&|v| yl(*v))
+            .draw()
+            .map_err(|e| e.to_string())?;
+        for (name, color) in [("cpu", RED), ("gpu", BLUE)] {
+            let pts: Vec<(f64, f64)> = rows
+                .iter()
+                .filter(|r| r.backend == name)
+                .map(|r| (r.particles as f64, r.wall_seconds / r.steps as f64))
+                .collect();
+            if pts.is_empty() {
+                continue;
+            }
+            let label = rows.iter().find(|r| r.backend == name).map(|r| r.device.clone()).unwrap_or_default();
+            chart
+                .draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
+                .map_err(|e| e.to_string())?
+                .label(label)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+            chart.draw_series(pts.iter().map(|&p| Circle::new(p, 4, color.filled()))).map_err(|e| e.to_string())?;
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE)
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| e.to_string())?;
+        root.present().map_err(|e| e.to_string())?;
     }
-    chart.configure_series_labels().background_style(WHITE).border_style(BLACK).draw().map_err(|e| e.to_string())?;
-    root.present().map_err(|e| e.to_string())
+    crate::exclusive::write_new(path, svg.as_bytes())
 }
 
 /// The table printed at the end.

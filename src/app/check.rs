@@ -53,8 +53,9 @@ pub fn stability_warnings((case, r): (&Case, &Resolved)) -> Vec<String> {
     w
 }
 
-/// The report `check` prints; `gpu_adapter`: also open the adapter and check its limits.
-pub fn check(loaded: &LoadedCase, gpu_adapter: Option<Option<&str>>) -> Result<String, String> {
+/// The report `check` prints; `gpu_adapter`: also open the adapter and check its limits (an
+/// adapter that cannot be opened comes back beside the report, for exit status 3).
+pub fn check(loaded: &LoadedCase, gpu_adapter: Option<Option<&str>>) -> Result<(String, Option<String>), String> {
     let (case, r) = (&loaded.case, &loaded.resolved);
     let forcing = Forcing::from_case(case).map_err(|e| e.to_string())?;
     let core = crate::cores::of(case);
@@ -107,10 +108,14 @@ pub fn check(loaded: &LoadedCase, gpu_adapter: Option<Option<&str>>) -> Result<S
     } else {
         writeln!(s, "grid: {nx} × {ny} cells of {:.5} m", layout.grid_cell)
     };
+    let mut gpu_failure = None;
     if let Some(adapter) = gpu_adapter {
-        let _ = writeln!(s, "GPU: {}", core.check_gpu(case, adapter));
+        match core.check_gpu(case, adapter) {
+            Ok(ok) => _ = writeln!(s, "GPU: {ok}"),
+            Err(e) => gpu_failure = Some(e),
+        }
     }
-    Ok(s)
+    Ok((s, gpu_failure))
 }
 
 /// The largest body force over the run, sampled at the steps (every step up to 10⁶ samples).

@@ -114,8 +114,7 @@ pub fn decode(name: &str, data: &[u8]) -> Result<(Header, StateBytes), String> {
 pub fn read(path: &Path) -> Result<(Header, StateBytes), String> {
     let name = path.display().to_string();
     let cap = MAX_HEADER + 24 + sloshsph_case::validate::MAX_PARTICLES as u64 * MAX_PARTICLE_BYTES as u64;
-    let data = sloshsph_case::bounded::read_bytes(path, cap).map_err(|e| {
-        format!("{name}: {e} (a checkpoint is a regular file no larger than that of the largest case)")
-    })?;
+    let data = sloshsph_case::bounded::read_bytes(path, cap)
+        .map_err(|e| format!("{name}: {e} (a checkpoint is a regular file no larger than that of the largest case)"))?;
     decode(&name, &data)
 }

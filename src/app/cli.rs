@@ -34,6 +34,8 @@ enum Backend {
 impl Backend {
     fn choice(self, adapter: Option<String>, profile: bool, workgroup: u32) -> BackendChoice {
         match self {
+            // An adapter named is an adapter asked for: it runs there or exits 3.
+            Backend::Auto if adapter.is_some() => BackendChoice::Gpu { adapter, profile, workgroup },
             Backend::Auto => BackendChoice::Auto { adapter },
             Backend::Gpu => BackendChoice::Gpu { adapter, profile, workgroup },
             Backend::Cpu => BackendChoice::Cpu,
@@ -95,6 +97,9 @@ enum Command {
         /// Where to write the figures and compare.md (default: ./compare).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Replace the files of an earlier comparison in the output directory.
+        #[arg(long)]
+        force: bool,
     },
     /// Sweeps: `sweep SWEEP.toml` runs every point (locally or as a Slurm job array);
     /// `sweep run-one`, `sweep status`, `sweep collect` (docs/sweeps.md).
@@ -279,22 +284,31 @@ fn install_signal_handler() {
     }
 }
 
-/// `sloshsph report DIR`, with the report's files recorded in the run's manifest (so that
-/// `--force` removes them) when DIR is a run directory.
+/// `sloshsph report DIR`: DIR must be a run directory (its manifest and lock); the report's
+/// files are staged, then each moved into DIR/report/ and recorded in the run's manifest (so
+/// that `--force` removes them); a file there that the run did not write stops it.
 fn report_in(run_dir: &std::path::Path) -> Result<PathBuf, (u8, String)> {
-    let mut owner = match crate::run_dir::RunDir::open(run_dir) {
-        Ok(d) => Some(d),
-        Err(e @ crate::exit::RunError::Busy(_)) => return Err((e.exit_code(), e.to_string())),
-        Err(_) => None,
-    };
-    let before = crate::run_dir::listing(run_dir, "report");
-    let res = crate::report::report(run_dir);
-    if let Some(d) = owner.as_mut()
-        && let Err(e) = d.adopt_changed("report", &before)
-    {
-        return Err((e.exit_code(), e.to_string()));
+    let code = |e: crate::exit::RunError| (e.exit_code(), e.to_string());
+    let mut owner = crate::run_dir::RunDir::open(run_dir).map_err(code)?;
+    let stage = crate::staging::Staging::new(&mut owner).map_err(code)?;
+    crate::report::report(run_dir, stage.path()).map_err(|e| (exit::FAILED, e))?;
+    stage.publish(&mut owner).map_err(code)?;
+    Ok(run_dir.join("report").join("report.md"))
+}
+
+/// `sloshsph compare DIR… --out OUT`: OUT is owned as a run's directory is (empty, or with
+/// `--force` the files of the earlier comparison replaced); the files are staged, then moved in.
+fn compare_in(run_dirs: &[PathBuf], out: &std::path::Path, force: bool) -> Result<PathBuf, (u8, String)> {
+    let code = |e: crate::exit::RunError| (e.exit_code(), e.to_string());
+    // The inputs first: a run that cannot be read is refused before OUT is touched.
+    for d in run_dirs {
+        crate::compare::RunSeries::load(d).map_err(|e| (exit::BAD_INPUT, e))?;
     }
-    res.map_err(|e| (exit::FAILED, e))
+    let mut owner = crate::run_dir::RunDir::create(out, force).map_err(code)?;
+    let stage = crate::staging::Staging::new(&mut owner).map_err(code)?;
+    crate::compare::compare(run_dirs, stage.path()).map_err(|e| (exit::BAD_INPUT, e))?;
+    stage.publish(&mut owner).map_err(code)?;
+    Ok(out.join("compare.md"))
 }
 
 /// Runs the command line.
@@ -321,14 +335,14 @@ pub fn main() -> ExitCode {
         }
         Command::Bench(args) => cmd_bench(args),
         Command::Study { study } => cmd_study(study),
-        Command::Compare { run_dirs, out } => {
+        Command::Compare { run_dirs, out, force } => {
             let out = out.unwrap_or_else(|| PathBuf::from("compare"));
-            match crate::compare::compare(&run_dirs, &out) {
+            match compare_in(&run_dirs, &out, force) {
                 Ok(p) => {
                     crate::say!("wrote {}", p.display());
                     ExitCode::SUCCESS
                 }
-                Err(e) => fail(exit::BAD_INPUT, e),
+                Err((code, e)) => fail(code, e),
             }
         }
         Command::Report { run_dir } => match report_in(&run_dir) {
@@ -399,9 +413,13 @@ fn cmd_check(CheckArgs { case, set, gpu, adapter }: CheckArgs) -> ExitCode {
     };
     let gpu_adapter = (gpu || adapter.is_some()).then_some(adapter.as_deref());
     match crate::check::check(&loaded, gpu_adapter) {
-        Ok(text) => {
+        Ok((text, None)) => {
             crate::console::out_text(&text);
             ExitCode::SUCCESS
+        }
+        Ok((text, Some(gpu))) => {
+            crate::console::out_text(&text);
+            fail(exit::BACKEND, crate::exit::RunError::Backend(format!("GPU: {gpu}")))
         }
         Err(e) => fail(exit::BAD_INPUT, e),
     }
@@ -419,7 +437,7 @@ fn cmd_bench(
     if factors.is_empty() || factors.contains(&0) || steps == 0 {
         return fail(exit::BAD_INPUT, "--factors must be positive integers and --steps at least 1");
     }
-    if out.exists() || out.with_extension("svg").exists() {
+    if [out.clone(), out.with_extension("svg")].iter().any(|p| std::fs::symlink_metadata(p).is_ok()) {
         return fail(
             exit::BAD_INPUT,
             format!(
@@ -466,6 +484,9 @@ fn cmd_study(study: Study) -> ExitCode {
     if factors.is_empty() || factors.contains(&0) {
         return fail(exit::BAD_INPUT, "--factors must be positive integers, e.g. 1,2,4");
     }
+    if let Some(k) = factors.iter().enumerate().find_map(|(i, k)| factors[..i].contains(k).then_some(k)) {
+        return fail(exit::BAD_INPUT, format!("--factors names {k} twice: each factor is one run, give each once"));
+    }
     // Input errors (a refined case that is not valid) before anything runs.
     for &k in &factors {
         if let Err(e) = crate::study::refine(&loaded.case, k) {
@@ -480,11 +501,23 @@ fn cmd_study(study: Study) -> ExitCode {
         Backend::Cpu => BackendChoice::Cpu,
     };
     let out = out.unwrap_or_else(|| PathBuf::from(format!("{}-spacing", loaded.case.output.directory)));
-    match crate::study::spacing(&loaded, &factors, &out, &backend, force, quiet) {
-        Ok(p) => {
-            crate::say!("wrote {}", p.display());
+    let code = |e: crate::exit::RunError| fail(e.exit_code(), e);
+    let mut owner = match crate::run_dir::RunDir::create(&out, force) {
+        Ok(o) => o,
+        Err(e) => return code(e),
+    };
+    let stage = match crate::staging::Staging::new(&mut owner) {
+        Ok(s) => s,
+        Err(e) => return code(e),
+    };
+    if let Err(e) = crate::study::spacing(&loaded, &factors, &out, &backend, force, quiet, stage.path()) {
+        return fail(exit::FAILED, e);
+    }
+    match stage.publish(&mut owner) {
+        Ok(_) => {
+            crate::say!("wrote {}", out.join("spacing.md").display());
             ExitCode::SUCCESS
         }
-        Err(e) => fail(exit::FAILED, e),
+        Err(e) => code(e),
     }
 }

@@ -139,11 +139,11 @@ impl RunSeries {
 
 const COLOURS: [RGBColor; 4] = [BLUE, RED, MAGENTA, BLACK];
 
-/// Writes the comparison of `dirs` into `out`; returns the path of compare.md.
+/// Writes the comparison of `dirs` into `out` (a staging directory, `crate::staging`); returns
+/// the path of compare.md there.
 pub fn compare(dirs: &[PathBuf], out: &Path) -> Result<PathBuf, String> {
     let runs: Vec<RunSeries> = dirs.iter().map(|d| RunSeries::load(d)).collect::<Result<_, _>>()?;
     let first = runs.first().ok_or("compare needs at least one run directory")?;
-    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let theory = |f: &dyn Fn(&LinearState) -> f64| Line {
         label: "linear potential flow",
         points: first.rows.iter().map(|r| (r.t, f(&first.linear[r.step as usize]))).collect(),

@@ -10,6 +10,7 @@
 //! (Housner, linear potential flow, the cylinder, the two-mass model), `design` (design
 //! quantities); `sweep` (many runs), `study` (spacing), `bench`, `check`; `exit` (codes).
 
+pub mod auto_note;
 pub mod bench;
 pub mod check;
 pub mod checkpoint;
@@ -19,6 +20,7 @@ pub mod compare;
 pub mod console;
 pub mod cores;
 pub mod design;
+pub mod exclusive;
 pub mod exit;
 pub mod measures;
 pub mod output;
@@ -28,6 +30,7 @@ pub mod resume;
 pub mod run;
 pub mod run_dir;
 pub mod run_files;
+pub mod staging;
 pub mod study;
 pub mod sweep;
 pub mod tempdir;

@@ -3,7 +3,7 @@
 //! everything recorded up to then.
 
 use serde::Serialize;
-use std::fs::{self, File};
+use std::fs::File;
 use std::io::{self, Write};
 use std::path::PathBuf;
 
@@ -130,7 +130,7 @@ pub struct CsvOut {
 
 impl CsvOut {
     pub fn create(path: PathBuf) -> Result<Self, String> {
-        let file = File::create(&path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
+        let file = crate::exclusive::create_new(&path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
         let h = crate::checksum::fnv1a(&[]);
         let counted = Counted { file, len: 0, hash: h };
         Ok(CsvOut { w: Some(csv::Writer::from_writer(counted)), path, committed: (0, h) })
@@ -140,9 +140,7 @@ impl CsvOut {
     /// checkpoint recorded: later bytes are cut off. An empty file gets its header first.
     pub fn append(path: PathBuf, len: u64, hash: u64) -> Result<Self, String> {
         use std::io::{Seek, SeekFrom};
-        let mut file = fs::OpenOptions::new()
-            .write(true)
-            .open(&path)
+        let mut file = crate::exclusive::open_existing(&path, false)
             .map_err(|e| format!("cannot open {}: {e}", path.display()))?;
         file.set_len(len)
             .and_then(|_| file.seek(SeekFrom::End(0)))
@@ -182,7 +180,7 @@ impl CsvOut {
         let Some(w) = self.w.take() else { return };
         // The writer's last flush may add part of a row; the cut below removes it.
         drop(w);
-        if let Ok(f) = fs::OpenOptions::new().write(true).open(&self.path) {
+        if let Ok(f) = crate::exclusive::open_existing(&self.path, false) {
             let _ = f.set_len(self.committed.0);
         }
     }

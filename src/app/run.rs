@@ -80,6 +80,7 @@ pub fn run_case(loaded: &LoadedCase, opts: &RunOptions) -> Result<Summary, RunEr
     let record_hash = crate::resume::record_hash(&loaded.case).map_err(RunError::BadInput)?;
     let sim = start_simulation(loaded, opts, None)?;
     let mut dir = RunDir::create(&opts.out_dir, opts.force)?;
+    dir.subdir(crate::output::SNAPSHOT_DIR)?;
     let ts = CsvOut::create(dir.claim("timeseries.csv")?)?;
     let wp = CsvOut::create(dir.claim("wall_pressure.csv")?)?;
     let gs = CsvOut::create(dir.claim("gauges.csv")?)?;
@@ -173,6 +174,8 @@ struct Run<'a> {
     last_good: Option<(StateBytes, crate::checkpoint::Header)>,
     /// The step this process started from (a resumed run's rate counts only its own steps).
     first_step: u64,
+    /// Why `auto` took the backend it took.
+    backend_note: Option<String>,
 }
 
 impl<'a> Run<'a> {
@@ -220,6 +223,7 @@ impl<'a> Run<'a> {
             wall_y,
             last_good: None,
             first_step: 0,
+            backend_note: None,
         }
     }
 
@@ -232,6 +236,7 @@ impl<'a> Run<'a> {
     /// Runs from step `n` to the end and writes the summary.
     fn go(mut self, n: u64) -> Result<Summary, RunError> {
         self.first_step = n;
+        self.backend_note = self.sim.note().map(crate::auto_note::note);
         let (case, r, layout) = (&self.loaded.case, &self.loaded.resolved, self.sim.layout());
         self.say(format!(
             "case {} ({}): {} fluid + {} wall = {} particles, h = {:.4} m, dt = {:.3e} s, {} steps, acoustic CFL c0·dt/h = {:.3} (c0 = {:.2} m/s), backend {}",
@@ -247,8 +252,8 @@ impl<'a> Run<'a> {
             self.resolved.acoustic_speed,
             self.sim.describe()
         ));
-        if let Some(note) = self.sim.note() {
-            self.say(note);
+        if let Some(note) = &self.backend_note {
+            self.say(note.clone());
         }
         let started = Instant::now();
         let outcome = self.steps(n, &started).and_then(|o| self.finish_rows(o));
@@ -303,7 +308,7 @@ impl<'a> Run<'a> {
     fn steps(&mut self, mut n: u64, started: &Instant) -> Result<Outcome, RunError> {
         let (case, r) = (&self.loaded.case, &self.loaded.resolved);
         let steps = r.steps;
-        let progress = Progress::new(self.opts.quiet, steps, case.time.end);
+        let progress = Progress::new(self.opts.quiet, self.first_step, steps, case.time.end);
         let mut last_report = Instant::now();
         let mut batch = Vec::with_capacity(BATCH_STEPS);
         let outcome = loop {
@@ -540,7 +545,7 @@ impl<'a> Run<'a> {
             overrides: self.loaded.overrides.clone(),
             case: case.clone(),
             backend: sim.describe(),
-            backend_note: sim.note(),
+            backend_note: self.backend_note.clone(),
             threads: self.opts.threads,
             resolved: *r,
             counts: Counts { fluid: layout.n_fluid, wall: layout.n_wall, total: layout.particles() },
@@ -573,10 +578,15 @@ impl<'a> Run<'a> {
             }
             self.say(format!("  {:<20} {:9.1} µs", "total", total * 1e6));
         }
+        let ran = summary.steps_done - self.first_step;
+        let resumed = if self.first_step > 0 {
+            format!(", from the checkpoint's step {} to {},", self.first_step, summary.steps_done)
+        } else {
+            String::new()
+        };
         self.say(format!(
-            "{} {} steps in {:.1} s ({:.2e} particle-steps/s); outputs in {}",
+            "{} {ran} steps{resumed} in {:.1} s ({:.2e} particle-steps/s); outputs in {}",
             summary.status,
-            summary.steps_done,
             summary.wall_seconds,
             summary.particle_steps_per_second,
             self.opts.out_dir.display()
@@ -635,12 +645,20 @@ impl<'a> Run<'a> {
 /// every few seconds otherwise (CI logs); nothing with --quiet.
 enum Progress {
     Quiet,
-    Bar(indicatif::ProgressBar),
-    Lines { steps: u64 },
+    Bar {
+        bar: indicatif::ProgressBar,
+        first: u64,
+    },
+    /// `first`: the step this process started from; rates and the ETA count only the steps
+    /// it ran (a resumed run starts at its checkpoint's step).
+    Lines {
+        first: u64,
+        steps: u64,
+    },
 }
 
 impl Progress {
-    fn new(quiet: bool, steps: u64, t_end: f64) -> Self {
+    fn new(quiet: bool, first: u64, steps: u64, t_end: f64) -> Self {
         use std::io::IsTerminal;
         if quiet {
             Progress::Quiet
@@ -649,25 +667,26 @@ impl Progress {
             let style = indicatif::ProgressStyle::with_template("{bar:40.cyan/blue} {percent:>3}%  {msg}  ETA {eta}")
                 .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
             bar.set_style(style);
+            bar.set_position(first);
             bar.set_message(format!("t = 0.000/{t_end} s"));
-            Progress::Bar(bar)
+            Progress::Bar { bar, first }
         } else {
-            Progress::Lines { steps }
+            Progress::Lines { first, steps }
         }
     }
 
     fn update(&self, n: u64, t: f64, started: &Instant, last: &mut Instant) {
         match self {
             Progress::Quiet => {}
-            Progress::Bar(bar) => {
+            Progress::Bar { bar, first } => {
                 bar.set_position(n);
-                let rate = n as f64 / started.elapsed().as_secs_f64().max(1e-9);
+                let rate = (n - first) as f64 / started.elapsed().as_secs_f64().max(1e-9);
                 bar.set_message(format!("t = {t:.3} s  {rate:.0} steps/s"));
             }
-            Progress::Lines { steps } => {
+            Progress::Lines { first, steps } => {
                 if last.elapsed().as_secs_f64() > 2.0 || n == *steps {
                     *last = Instant::now();
-                    let rate = n as f64 / started.elapsed().as_secs_f64();
+                    let rate = (n - first) as f64 / started.elapsed().as_secs_f64().max(1e-9);
                     crate::note!(
                         "  t = {t:7.3} s  step {n:>8}/{steps}  {:5.1}%  {rate:8.0} steps/s  ETA {:6.1} s",
                         100.0 * n as f64 / *steps as f64,
@@ -679,7 +698,7 @@ impl Progress {
     }
 
     fn finish(&self) {
-        if let Progress::Bar(bar) = self {
+        if let Progress::Bar { bar, .. } = self {
             bar.finish_and_clear();
         }
     }

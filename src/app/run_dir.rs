@@ -7,6 +7,7 @@ use crate::exit::RunError;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeSet;
 use std::fs::{self, File};
+use std::os::unix::fs::OpenOptionsExt;
 use std::path::{Component, Path, PathBuf};
 
 /// The manifest: the run's id and the files it wrote, relative to the directory.
@@ -14,8 +15,10 @@ pub const MANIFEST: &str = ".sloshsph-manifest.json";
 /// Held with an exclusive advisory lock (flock) while a run writes; released when it exits,
 /// also when it is killed.
 pub const LOCK: &str = ".sloshsph.lock";
-/// The suffix of the temporary file each whole-file write goes through.
-pub const TMP_SUFFIX: &str = ".tmp";
+pub use crate::exclusive::TMP_SUFFIX;
+/// The directory a command renders its files into before they are moved into place
+/// (`crate::staging`); listed in the manifest while it exists.
+pub const STAGING: &str = ".sloshsph-staging";
 
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
 struct Manifest {
@@ -51,15 +54,34 @@ fn entries(dir: &Path) -> Result<Vec<String>, RunError> {
     Ok(v)
 }
 
-/// Takes the directory's lock, creating the lock file when needed.
+/// Takes the directory's lock, creating the lock file when needed: a regular file in the
+/// directory itself, never reached through a link (a dangling link would create a file
+/// elsewhere) and never a FIFO (whose open would block).
 fn lock(dir: &Path) -> Result<File, RunError> {
     let path = dir.join(LOCK);
+    let not_a_lock = || {
+        RunError::BadInput(format!(
+            "{} is not a regular file (a link, FIFO or directory): a sloshsph lock is never followed or replaced; remove it or choose another directory",
+            path.display()
+        ))
+    };
+    if fs::symlink_metadata(&path).is_ok_and(|m| !m.is_file()) {
+        return Err(not_a_lock());
+    }
     let f = fs::OpenOptions::new()
         .create(true)
         .truncate(false)
         .write(true)
+        .custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK | libc::O_NOCTTY)
+        .mode(0o644)
         .open(&path)
-        .map_err(|e| RunError::Io(format!("cannot create the lock file {}: {e}", path.display())))?;
+        .map_err(|e| match e.raw_os_error() {
+            Some(libc::ELOOP) => not_a_lock(),
+            _ => RunError::Io(format!("cannot create the lock file {}: {e}", path.display())),
+        })?;
+    if !f.metadata().is_ok_and(|m| m.is_file()) {
+        return Err(not_a_lock());
+    }
     match f.try_lock() {
         Ok(()) => Ok(f),
         Err(fs::TryLockError::WouldBlock) => Err(RunError::Busy(format!(
@@ -70,10 +92,13 @@ fn lock(dir: &Path) -> Result<File, RunError> {
     }
 }
 
-/// A manifest entry is a plain relative path below the directory.
+/// A manifest entry is a plain relative path below the directory, and never the directory's
+/// own lock or manifest (a manifest edited to list the lock would let `--force` delete the
+/// lock a running process holds).
 fn safe_relative(rel: &str) -> bool {
     let p = Path::new(rel);
-    !rel.is_empty() && p.components().all(|c| matches!(c, Component::Normal(_)))
+    let own = [LOCK, MANIFEST].iter().any(|f| rel == *f || rel.strip_suffix(TMP_SUFFIX) == Some(f));
+    !rel.is_empty() && !own && p.components().all(|c| matches!(c, Component::Normal(_)))
 }
 
 /// Whether any directory between `dir` and `dir/rel` is a symbolic link.
@@ -98,12 +123,13 @@ fn read_manifest(dir: &Path) -> Result<Option<Manifest>, RunError> {
         }
         Ok(_) => {}
     }
-    let text = crate::run_files::read_text(&path, sloshsph_case::bounded::MAX_JSON_BYTES).map_err(RunError::BadInput)?;
+    let text =
+        crate::run_files::read_text(&path, sloshsph_case::bounded::MAX_JSON_BYTES).map_err(RunError::BadInput)?;
     let m: Manifest = serde_json::from_str(&text)
         .map_err(|e| RunError::BadInput(format!("{}: not a sloshsph manifest ({e})", path.display())))?;
     if let Some(bad) = m.files.iter().find(|f| !safe_relative(f)) {
         return Err(RunError::BadInput(format!(
-            "{}: entry {bad:?} is not a path inside the directory",
+            "{}: entry {bad:?} is not a file a command writes inside the directory (the manifest was edited): nothing is deleted; remove the directory's files yourself or choose another",
             path.display()
         )));
     }
@@ -138,7 +164,7 @@ impl RunDir {
                 remove_written(dir, f)?;
             }
             // The manifest's own temporary file, left by a run killed while it saved it.
-            let _ = fs::remove_file(dir.join(format!("{MANIFEST}{TMP_SUFFIX}")));
+            remove_temporary(dir, MANIFEST)?;
         }
         let rd = RunDir {
             path: dir.to_path_buf(),
@@ -146,15 +172,24 @@ impl RunDir {
             _lock: lock,
         };
         rd.save()?;
-        let snaps = dir.join(crate::output::SNAPSHOT_DIR);
-        if fs::symlink_metadata(&snaps).is_ok_and(|m| m.file_type().is_symlink()) {
-            return Err(RunError::BadInput(format!(
-                "{} is a symbolic link: a run writes only inside its output directory",
-                snaps.display()
-            )));
-        }
-        fs::create_dir_all(&snaps).map_err(|e| RunError::Io(format!("cannot create {}: {e}", snaps.display())))?;
         Ok(rd)
+    }
+
+    /// The subdirectory `sub` (e.g. `particles`, `report`), created when missing: a real
+    /// directory, never a symbolic link (a command writes only inside its output directory).
+    pub fn subdir(&self, sub: &str) -> Result<PathBuf, RunError> {
+        let path = self.path.join(sub);
+        match fs::symlink_metadata(&path) {
+            Ok(m) if m.is_dir() => Ok(path),
+            Ok(_) => Err(RunError::BadInput(format!(
+                "{} is not a directory (a symbolic link or a file): a command writes only inside its output directory; it is left alone",
+                path.display()
+            ))),
+            Err(_) => {
+                fs::create_dir(&path).map_err(|e| RunError::Io(format!("cannot create {}: {e}", path.display())))?;
+                Ok(path)
+            }
+        }
     }
 
     /// The directory of an earlier run, to continue it (`--resume`): locked, with its manifest.
@@ -174,7 +209,32 @@ impl RunDir {
         let lock = lock(dir)?;
         let manifest =
             read_manifest(dir)?.ok_or_else(|| RunError::BadInput(format!("{}: manifest removed", dir.display())))?;
+        // The temporary files of its own files (a killed write's leftovers, or links planted
+        // under their names): removed as entries, never followed, before anything is written.
+        for f in manifest.files.iter().map(String::as_str).chain([MANIFEST]) {
+            remove_temporary(dir, f)?;
+        }
         Ok(RunDir { path: dir.to_path_buf(), manifest, _lock: lock })
+    }
+
+    /// A directory that another record already proves to be sloshsph's (a sweep directory, by
+    /// its sweep.json): opened with its manifest, or given a new, empty one; nothing is deleted.
+    pub fn open_or_start(dir: &Path) -> Result<RunDir, RunError> {
+        if read_manifest(dir)?.is_some() {
+            return Self::open(dir);
+        }
+        let lock = lock(dir)?;
+        if read_manifest(dir)?.is_some() {
+            drop(lock);
+            return Self::open(dir);
+        }
+        let rd = RunDir {
+            path: dir.to_path_buf(),
+            manifest: Manifest { run_id: new_run_id(), files: BTreeSet::new() },
+            _lock: lock,
+        };
+        rd.save()?;
+        Ok(rd)
     }
 
     pub fn run_id(&self) -> u64 {
@@ -191,31 +251,19 @@ impl RunDir {
     pub fn claim(&mut self, rel: &str) -> Result<PathBuf, RunError> {
         let path = self.path.join(rel);
         if !self.manifest.files.contains(rel) {
-            if fs::symlink_metadata(&path).is_ok() || through_symlink(&self.path, rel) {
+            let tmp = self.path.join(format!("{rel}{TMP_SUFFIX}"));
+            let taken = [&path, &tmp].into_iter().find(|p| fs::symlink_metadata(p).is_ok());
+            if let Some(taken) = taken.or(through_symlink(&self.path, rel).then_some(&path)) {
                 return Err(RunError::BadInput(format!(
-                    "{} exists and was not written by this run: it is left alone; choose another --out",
-                    path.display()
+                    "{} exists (or is reached through a symbolic link) and was not written by sloshsph in {}: it is left alone; move it away or choose another output directory",
+                    taken.display(),
+                    self.path.display()
                 )));
             }
             self.manifest.files.insert(rel.to_string());
             self.save()?;
         }
         Ok(path)
-    }
-
-    /// Records files that sloshsph itself just wrote below the directory (the report): the
-    /// files of `sub` that are new or changed since `before` (from `listing`).
-    pub fn adopt_changed(
-        &mut self,
-        sub: &str,
-        before: &[(String, u64, std::time::SystemTime)],
-    ) -> Result<(), RunError> {
-        for entry in listing(&self.path, sub) {
-            if !before.contains(&entry) && safe_relative(&entry.0) {
-                self.manifest.files.insert(entry.0);
-            }
-        }
-        self.save()
     }
 
     /// Deletes a file the run wrote and no longer needs (the checkpoint of a completed run).
@@ -233,42 +281,34 @@ impl RunDir {
     }
 }
 
-/// The regular files directly in `dir/sub`: (relative name, length, modification time).
-pub fn listing(dir: &Path, sub: &str) -> Vec<(String, u64, std::time::SystemTime)> {
-    let Ok(rd) = fs::read_dir(dir.join(sub)) else { return Vec::new() };
-    rd.filter_map(|e| e.ok())
-        .filter_map(|e| {
-            let m = e.metadata().ok().filter(|m| m.is_file())?;
-            let name = format!("{sub}/{}", e.file_name().to_str()?);
-            Some((name, m.len(), m.modified().ok()?))
-        })
-        .collect()
-}
-
 /// Removes `dir/rel` and its temporary file if they exist: a link itself, never its target,
-/// and nothing reached through a symbolic link.
+/// and nothing reached through a symbolic link. The staging directory goes
+/// with what is in it: only a command ever writes there.
 fn remove_written(dir: &Path, rel: &str) -> Result<(), RunError> {
     if !safe_relative(rel) || through_symlink(dir, rel) {
         return Ok(());
     }
-    for p in [dir.join(rel), dir.join(format!("{rel}{TMP_SUFFIX}"))] {
-        if fs::symlink_metadata(&p).is_ok_and(|m| !m.is_dir()) {
-            fs::remove_file(&p).map_err(|e| RunError::Io(format!("cannot remove {}: {e}", p.display())))?;
-        }
+    let p = dir.join(rel);
+    if rel == STAGING && fs::symlink_metadata(&p).is_ok_and(|m| m.is_dir()) {
+        return fs::remove_dir_all(&p).map_err(|e| RunError::Io(format!("cannot remove {}: {e}", p.display())));
+    }
+    if fs::symlink_metadata(&p).is_ok_and(|m| !m.is_dir()) {
+        fs::remove_file(&p).map_err(|e| RunError::Io(format!("cannot remove {}: {e}", p.display())))?;
+    }
+    remove_temporary(dir, rel)
+}
+
+/// Removes `dir/rel.tmp` if it exists and is not a directory (as an entry: a link goes, its
+/// target stays).
+fn remove_temporary(dir: &Path, rel: &str) -> Result<(), RunError> {
+    if through_symlink(dir, rel) {
+        return Ok(());
+    }
+    let p = dir.join(format!("{rel}{TMP_SUFFIX}"));
+    if fs::symlink_metadata(&p).is_ok_and(|m| !m.is_dir()) {
+        fs::remove_file(&p).map_err(|e| RunError::Io(format!("cannot remove {}: {e}", p.display())))?;
     }
     Ok(())
 }
 
-/// Writes a whole file through `PATH.tmp` and a rename: a reader (or a killed run) sees the old
-/// file or the new one, never part of one. The temporary file is removed when the write fails.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
-    use std::io::Write;
-    let mut tmp = path.as_os_str().to_owned();
-    tmp.push(TMP_SUFFIX);
-    let tmp = PathBuf::from(tmp);
-    let res = File::create(&tmp).and_then(|mut f| f.write_all(bytes)).and_then(|_| fs::rename(&tmp, path));
-    res.map_err(|e| {
-        let _ = fs::remove_file(&tmp);
-        format!("cannot write {}: {e}", path.display())
-    })
-}
+pub use crate::exclusive::write_atomic;

@@ -11,7 +11,7 @@ use plotters::style::RGBColor;
 use sloshsph_case::{Case, LoadedCase, TimeStep};
 use sloshsph_facade::BackendChoice;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 const COLOURS: [RGBColor; 5] = [
     RGBColor(30, 90, 200),
@@ -38,7 +38,8 @@ fn read_rows(dir: &Path) -> Result<Vec<TimeseriesRow>, String> {
     crate::run_files::read_csv(&path)
 }
 
-/// Runs the study; returns the path of spacing.md.
+/// Runs the study: each refined run in its own run directory `out`/kK, spacing.md and its
+/// figures into `stage` (published into `out` by the caller, who owns it).
 pub fn spacing(
     base: &LoadedCase,
     factors: &[u32],
@@ -46,8 +47,8 @@ pub fn spacing(
     backend: &BackendChoice,
     force: bool,
     quiet: bool,
-) -> Result<PathBuf, String> {
-    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    stage: &Path,
+) -> Result<(), String> {
     let mut runs = Vec::new();
     for &k in factors {
         let case = refine(&base.case, k)?;
@@ -67,10 +68,9 @@ pub fn spacing(
         runs.push(Refined { k, case, particles: s.counts.total, wall: s.wall_seconds, rows: read_rows(&dir)? });
     }
     let mut md = table(base, &runs);
-    plots(out, base.case.time.settling, &runs, &mut md)?;
-    let path = out.join("spacing.md");
-    std::fs::write(&path, md).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-    Ok(path)
+    plots(stage, base.case.time.settling, &runs, &mut md)?;
+    let path = stage.join("spacing.md");
+    std::fs::write(&path, md).map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
 
 /// One run of the study: the factor, its case, particles, wall time and its rows.

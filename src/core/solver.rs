@@ -329,12 +329,10 @@ impl SolverCore for Core {
         gpu::memory_bytes(&scheme, &gpu::sizes(&params, setup.pos.len(), BATCH_STEPS))
     }
 
-    fn check_gpu(&self, case: &Case, adapter: Option<&str>) -> String {
+    fn check_gpu(&self, case: &Case, adapter: Option<&str>) -> Result<String, String> {
         let (_, _, params) = self.set_up(case);
-        match gpu::context::open(adapter, false, max_binding(&params), false) {
-            Ok(ctx) => format!("{} ({:?}): the limits the passes need hold", ctx.info.name, ctx.info.backend),
-            Err(e) => e,
-        }
+        let ctx = gpu::context::open(adapter, false, max_binding(&params), false)?;
+        Ok(format!("{} ({:?}): the limits the passes need hold", ctx.info.name, ctx.info.backend))
     }
 
     fn mean_neighbours(&self, case: &Case) -> f64 {

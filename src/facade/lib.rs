@@ -175,7 +175,7 @@ pub trait SolverCore: Sync {
 
     /// Opens a GPU adapter (by name, or the best one) with the limits the case needs: one line
     /// saying whether they hold.
-    fn check_gpu(&self, case: &Case, adapter: Option<&str>) -> String;
+    fn check_gpu(&self, case: &Case, adapter: Option<&str>) -> Result<String, String>;
 
     /// Mean neighbours per particle (self included) on the case's initial lattice.
     fn mean_neighbours(&self, case: &Case) -> f64;

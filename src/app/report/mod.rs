@@ -134,16 +134,17 @@ fn pressure_scale<'a>(snaps: impl Iterator<Item = &'a [SnapRow]>) -> ColourScale
     ColourScale { lo, hi, quantity: "pressure p (Pa)" }
 }
 
-/// Writes RUN_DIR/report/; returns the path of report.md.
-pub fn report(run_dir: &Path) -> Result<PathBuf, String> {
+/// Writes the report of RUN_DIR into `stage`/report/ (`crate::staging`, published into
+/// RUN_DIR by the caller); returns the path of report.md there.
+pub fn report(run_dir: &Path, stage: &Path) -> Result<PathBuf, String> {
     let summary = crate::run_files::read_json(&run_dir.join("summary.json"))?;
     let case: Case = serde_json::from_value(summary["case"].clone()).map_err(|e| format!("summary.json: case: {e}"))?;
     let rows: Vec<TimeseriesRow> = read_csv(&run_dir.join("timeseries.csv"))?;
     if rows.is_empty() {
         return Err(format!("{}/timeseries.csv has no rows", run_dir.display()));
     }
-    let out = run_dir.join("report");
-    std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let out = stage.join("report");
+    std::fs::create_dir(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let resolved = Resolved::of(&case);
     let mut r = Report { dir: run_dir, out, case, resolved, rows, md: String::new() };
     let _ = writeln!(r.md, "# Validation report: {}\n", r.case.name);

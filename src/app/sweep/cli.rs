@@ -115,7 +115,7 @@ pub fn main(args: SweepArgs) -> ExitCode {
                 }
                 ExitCode::SUCCESS
             }
-            Err(e) => fail(EXIT_FAILED, e),
+            Err(e) => fail(e.exit_code(), e),
         },
         None => sweep(args),
     }
@@ -193,7 +193,7 @@ fn local(out: &Path, m: &Manifest, args: &SweepArgs, exe: PathBuf) -> ExitCode {
     crate::note!("sweep done: {} completed ({} before), {} failed", t.skipped + t.completed, t.skipped, t.failed);
     match super::collect::collect(out) {
         Ok(paths) => paths.iter().for_each(|p| crate::say!("wrote {}", p.display())),
-        Err(e) => return fail(EXIT_FAILED, format!("collect: {e}")),
+        Err(e) => return fail(e.exit_code(), format!("collect: {e}")),
     }
     if t.failed > 0 { ExitCode::from(EXIT_FAILED) } else { ExitCode::SUCCESS }
 }

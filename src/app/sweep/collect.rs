@@ -7,6 +7,9 @@
 use super::manifest::{self, Manifest, State};
 use super::plot::{self, BLUE, GREEN, GREY, Panel, RED, Series, Style};
 use crate::design::{Design, Quantities};
+use crate::exit::RunError;
+use crate::run_dir::RunDir;
+use crate::staging::Staging;
 use sloshsph_case::{Case, ExcitationKind};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -61,25 +64,35 @@ fn read_row(dir: &Path, m: &Manifest, index: usize) -> Row {
     Row { index, state, case, steps, design }
 }
 
-/// Writes sweep.csv and the figures; returns the paths written.
-pub fn collect(dir: &Path) -> Result<Vec<PathBuf>, String> {
-    let m = Manifest::read(dir)?;
-    let rows: Vec<Row> = (0..m.points.len()).map(|i| read_row(dir, &m, i)).collect();
-    let mut written = vec![write_csv(dir, &m, &rows)?];
-    let plots = dir.join("plots");
-    std::fs::create_dir_all(&plots).map_err(|e| format!("cannot create {}: {e}", plots.display()))?;
+/// Writes sweep.csv and the figures into the sweep directory, which it owns for the time (its
+/// lock and manifest, `crate::run_dir`: a sweep.csv or figure it did not write is left alone,
+/// exit 2); returns the paths written.
+pub fn collect(dir: &Path) -> Result<Vec<PathBuf>, RunError> {
+    let m = Manifest::read(dir).map_err(RunError::BadInput)?;
+    let mut owner = RunDir::open_or_start(dir)?;
+    let stage = Staging::new(&mut owner)?;
+    stage_files(dir, &m, stage.path()).map_err(RunError::Io)?;
+    stage.publish(&mut owner)
+}
+
+/// sweep.csv and plots/ into the staging directory.
+fn stage_files(dir: &Path, m: &Manifest, stage: &Path) -> Result<(), String> {
+    let rows: Vec<Row> = (0..m.points.len()).map(|i| read_row(dir, m, i)).collect();
+    write_csv(stage, m, &rows)?;
+    let plots = stage.join("plots");
+    std::fs::create_dir(&plots).map_err(|e| format!("cannot create {}: {e}", plots.display()))?;
     let done: Vec<&Row> =
         rows.iter().filter(|r| r.state == State::Completed && r.design.is_some() && r.case.is_some()).collect();
     let varies_omega =
         m.points.first().is_some_and(|p| p.parameters.iter().any(|(k, _)| k.starts_with("excitation.omega")));
     let records = m.points.first().is_some_and(|p| p.parameters.iter().any(|(k, _)| k == "record"));
     if varies_omega && !done.is_empty() {
-        written.extend(frequency_response(&plots, &m, &done)?);
+        frequency_response(&plots, m, &done)?;
     }
     if records && !done.is_empty() {
-        written.push(record_suite(&plots, &m, &done)?);
+        record_suite(&plots, m, &done)?;
     }
-    Ok(written)
+    Ok(())
 }
 
 fn write_csv(dir: &Path, m: &Manifest, rows: &[Row]) -> Result<PathBuf, String> {

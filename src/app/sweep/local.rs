@@ -129,11 +129,11 @@ fn log_path(dir: &Path, m: &Manifest, i: usize) -> PathBuf {
 
 fn spawn(dir: &Path, m: &Manifest, i: usize, threads: usize, opts: &LocalOptions) -> Result<Child, String> {
     let log_file = log_path(dir, m, i);
-    let log = std::fs::OpenOptions::new()
-        .create(true)
-        .append(true)
-        .open(&log_file)
-        .map_err(|e| format!("cannot open {}: {e}", log_file.display()))?;
+    let log = match crate::exclusive::open_existing(&log_file, true) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => crate::exclusive::create_new(&log_file),
+        other => other,
+    }
+    .map_err(|e| format!("cannot open {}: {e}", log_file.display()))?;
     let err = log.try_clone().map_err(|e| format!("{}: {e}", log_file.display()))?;
     Command::new(&opts.exe)
         .args(["sweep", "run-one"])

@@ -140,10 +140,7 @@ impl Manifest {
             .and_then(|_| std::fs::create_dir_all(dir.join("logs")))
             .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
         let text = serde_json::to_string_pretty(self).map_err(|e| e.to_string())? + "\n";
-        let tmp = path.with_extension("json.tmp");
-        std::fs::write(&tmp, text)
-            .and_then(|_| std::fs::rename(&tmp, &path))
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))
+        crate::exclusive::write_atomic(&path, text.as_bytes())
     }
 
     pub fn run_dir(&self, dir: &Path, index: usize) -> PathBuf {
@@ -160,8 +157,7 @@ impl Manifest {
 pub fn state(run_dir: &Path) -> State {
     let summary = run_dir.join("summary.json");
     let mut interrupted = false;
-    if let Ok(v) = crate::run_files::read_json(&summary)
-    {
+    if let Ok(v) = crate::run_files::read_json(&summary) {
         match v["status"].as_str() {
             Some("completed") => return State::Completed,
             Some("failed") => return State::Failed(v["message"].as_str().unwrap_or("").to_string()),

@@ -119,8 +119,7 @@ pub fn submit(dir: &Path, m: &Manifest, todo: &[usize], o: &SlurmOptions) -> Res
     let sdir = dir.join("slurm");
     std::fs::create_dir_all(&sdir).map_err(|e| format!("cannot create {}: {e}", sdir.display()))?;
     let script_path = sdir.join(format!("array-{}.sh", subs.len()));
-    std::fs::write(&script_path, script(&dir, m, o, gres.as_deref()))
-        .map_err(|e| format!("cannot write {}: {e}", script_path.display()))?;
+    crate::exclusive::write_atomic(&script_path, script(&dir, m, o, gres.as_deref()).as_bytes())?;
     let mut array = array_spec(todo);
     if let Some(mr) = o.max_running {
         array += &format!("%{mr}");
@@ -145,8 +144,8 @@ pub fn submit(dir: &Path, m: &Manifest, todo: &[usize], o: &SlurmOptions) -> Res
     let sub = Submission { job_id, array, script: script_path.display().to_string() };
     subs.push(sub.clone());
     let p = jobs_path(&dir);
-    std::fs::write(&p, serde_json::to_string_pretty(&subs).map_err(|e| e.to_string())? + "\n")
-        .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+    let text = serde_json::to_string_pretty(&subs).map_err(|e| e.to_string())? + "\n";
+    crate::exclusive::write_atomic(&p, text.as_bytes())?;
     Ok(sub)
 }
 
