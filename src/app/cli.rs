@@ -249,16 +249,9 @@ fn load_case(path: &std::path::Path, set: &[String]) -> Result<sloshsph_case::Lo
     Ok(loaded)
 }
 
-/// `--threads`: from 1 to 4 × the cores (more only slows the run down, and very many threads
-/// cannot start).
+/// `--threads` (`crate::threads`), or exit status 2.
 fn thread_count(threads: Option<usize>) -> Result<usize, ExitCode> {
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let n = threads.unwrap_or(cores);
-    if n == 0 || n > 4 * cores {
-        crate::note!("error: --threads {n} is not allowed: from 1 to {} (4 × the {cores} cores)", 4 * cores);
-        return Err(ExitCode::from(exit::BAD_INPUT));
-    }
-    Ok(n)
+    crate::threads::count(threads).map_err(|e| fail(exit::BAD_INPUT, e))
 }
 
 fn fail(code: u8, message: impl std::fmt::Display) -> ExitCode {

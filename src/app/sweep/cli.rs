@@ -122,12 +122,12 @@ pub fn main(args: SweepArgs) -> ExitCode {
 }
 
 fn run_one(dir: &Path, index: usize, threads: Option<usize>, backend: SweepBackend) -> ExitCode {
-    let threads = threads
-        .or_else(|| std::env::var("SLURM_CPUS_PER_TASK").ok()?.parse().ok())
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    if threads == 0 {
-        return fail(EXIT_BAD_INPUT, "--threads must be at least 1");
-    }
+    let threads = match crate::threads::count(
+        threads.or_else(|| std::env::var("SLURM_CPUS_PER_TASK").ok()?.parse().ok()),
+    ) {
+        Ok(t) => t,
+        Err(e) => return fail(EXIT_BAD_INPUT, e),
+    };
     if let Err(e) = ctrlc::set_handler(|| crate::run::STOP.store(true, std::sync::atomic::Ordering::SeqCst)) {
         crate::note!("warning: cannot catch Ctrl-C / SIGTERM ({e}); an interrupted run will not checkpoint");
     }
@@ -150,6 +150,9 @@ fn sweep(args: SweepArgs) -> ExitCode {
     };
     if args.jobs == Some(0) || args.threads == Some(0) || args.max_running == Some(0) {
         return fail(EXIT_BAD_INPUT, "--jobs, --threads and --max-running must be at least 1");
+    }
+    if let Err(e) = args.threads.map_or(Ok(0), |t| crate::threads::count(Some(t))) {
+        return fail(EXIT_BAD_INPUT, e);
     }
     crate::note!(
         "sweep {}: {} points in {} (manifest {})",
@@ -190,12 +193,30 @@ fn local(out: &Path, m: &Manifest, args: &SweepArgs, exe: PathBuf) -> ExitCode {
         crate::note!("sweep interrupted: run the same command again to continue (finished points are kept)");
         return ExitCode::from(EXIT_INTERRUPTED);
     }
-    crate::note!("sweep done: {} completed ({} before), {} failed", t.skipped + t.completed, t.skipped, t.failed);
+    crate::note!(
+        "sweep done: {} completed ({} before), {} failed{}",
+        t.skipped + t.completed,
+        t.skipped,
+        t.failed,
+        if t.busy > 0 { format!(", {} running in another process", t.busy) } else { String::new() }
+    );
     match super::collect::collect(out) {
         Ok(paths) => paths.iter().for_each(|p| crate::say!("wrote {}", p.display())),
         Err(e) => return fail(e.exit_code(), format!("collect: {e}")),
     }
-    if t.failed > 0 { ExitCode::from(EXIT_FAILED) } else { ExitCode::SUCCESS }
+    if t.failed > 0 {
+        ExitCode::from(EXIT_FAILED)
+    } else if t.busy > 0 {
+        fail(
+            crate::exit::BUSY,
+            format!(
+                "{} point(s) are running in another process (a second sweep, or the runs of a killed one): `sweep status` shows them; run the sweep again once they are done",
+                t.busy
+            ),
+        )
+    } else {
+        ExitCode::SUCCESS
+    }
 }
 
 fn slurm(out: &Path, m: &Manifest, args: &SweepArgs, exe: PathBuf) -> ExitCode {

@@ -69,10 +69,24 @@ fn read_row(dir: &Path, m: &Manifest, index: usize) -> Row {
 /// exit 2); returns the paths written.
 pub fn collect(dir: &Path) -> Result<Vec<PathBuf>, RunError> {
     let m = Manifest::read(dir).map_err(RunError::BadInput)?;
-    let mut owner = RunDir::open_or_start(dir)?;
+    let mut owner = owner_waiting(dir)?;
     let stage = Staging::new(&mut owner)?;
     stage_files(dir, &m, stage.path()).map_err(RunError::Io)?;
     stage.publish(&mut owner)
+}
+
+/// The sweep directory's owner: a collect of another process (a second sweep ending at the same
+/// moment) holds it for a second or two, so a busy lock is waited for, up to 30 s.
+fn owner_waiting(dir: &Path) -> Result<RunDir, RunError> {
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(30);
+    loop {
+        match RunDir::open_or_start(dir) {
+            Err(RunError::Busy(_)) if std::time::Instant::now() < deadline => {
+                std::thread::sleep(std::time::Duration::from_millis(200));
+            }
+            other => return other,
+        }
+    }
 }
 
 /// sweep.csv and plots/ into the staging directory.

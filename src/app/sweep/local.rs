@@ -25,7 +25,14 @@ pub struct Tally {
     pub completed: usize,
     pub failed: usize,
     pub interrupted: usize,
+    /// Points another process was running (their run directory's lock was held) until the
+    /// grace below ran out: running, not failed.
+    pub busy: usize,
 }
+
+/// How long a point whose run directory is locked by another process is retried, once a
+/// second: long enough for the children of a killed sweep to checkpoint and stop.
+const BUSY_GRACE: Duration = Duration::from_secs(10);
 
 pub struct LocalOptions {
     pub jobs: usize,
@@ -62,16 +69,16 @@ pub fn run(dir: &Path, m: &Manifest, opts: &LocalOptions) -> Result<Tally, Strin
         todo.len()
     );
     let started = Instant::now();
-    let mut queue = todo.into_iter();
-    let mut running: Vec<(usize, Child)> = Vec::new();
+    let mut queue = Queue { todo: todo.into_iter().map(|i| (i, None, started)).collect() };
+    let mut running: Vec<(usize, Child, Option<Instant>)> = Vec::new();
     loop {
         while running.len() < jobs && !STOP.load(Ordering::SeqCst) {
-            let Some(i) = queue.next() else { break };
+            let Some((i, busy_since)) = queue.next_ready() else { break };
             let child = spawn(dir, m, i, threads, opts)?;
             CHILDREN.lock().unwrap_or_else(|e| e.into_inner()).push(child.id());
-            running.push((i, child));
+            running.push((i, child, busy_since));
         }
-        if running.is_empty() {
+        if running.is_empty() && (queue.todo.is_empty() || STOP.load(Ordering::SeqCst)) {
             break;
         }
         std::thread::sleep(Duration::from_millis(50));
@@ -92,15 +99,37 @@ pub fn run(dir: &Path, m: &Manifest, opts: &LocalOptions) -> Result<Tally, Strin
                 k += 1;
                 continue;
             };
-            let (i, _child) = running.swap_remove(k);
+            let (i, _child, busy_since) = running.swap_remove(k);
+            if status.code() == Some(crate::exit::BUSY as i32) {
+                let since = busy_since.unwrap_or_else(Instant::now);
+                if since.elapsed() < BUSY_GRACE {
+                    queue.todo.push((i, Some(since), Instant::now() + Duration::from_secs(1)));
+                    continue;
+                }
+            }
             let what = outcome(dir, m, i, status, &mut tally);
             progress(m, &tally, running.len(), &started, i, &what);
         }
     }
     if STOP.load(Ordering::SeqCst) {
-        tally.interrupted += queue.count();
+        tally.interrupted += queue.todo.len();
     }
     Ok(tally)
+}
+
+/// The points still to start: (index, when it was first found busy, not before when); a busy
+/// one waits a second between tries.
+struct Queue {
+    todo: Vec<(usize, Option<Instant>, Instant)>,
+}
+
+impl Queue {
+    fn next_ready(&mut self) -> Option<(usize, Option<Instant>)> {
+        let now = Instant::now();
+        let k = self.todo.iter().position(|&(_, _, not_before)| now >= not_before)?;
+        let (i, since, _) = self.todo.remove(k);
+        Some((i, since))
+    }
 }
 
 /// How point `i` ended, counted in the tally. The run directory says how; the exit status only
@@ -108,6 +137,10 @@ pub fn run(dir: &Path, m: &Manifest, opts: &LocalOptions) -> Result<Tally, Strin
 /// completed and wrote everything).
 fn outcome(dir: &Path, m: &Manifest, i: usize, status: std::process::ExitStatus, tally: &mut Tally) -> String {
     let log = log_path(dir, m, i);
+    if status.code() == Some(crate::exit::BUSY as i32) {
+        tally.busy += 1;
+        return format!("running in another process (its run directory is locked; see {})", log.display());
+    }
     let (what, count) = match (super::manifest::state(&m.run_dir(dir, i)), status.success()) {
         (State::Completed, true) => ("completed".to_string(), &mut tally.completed),
         (State::Completed, false) => {
@@ -135,7 +168,9 @@ fn spawn(dir: &Path, m: &Manifest, i: usize, threads: usize, opts: &LocalOptions
     }
     .map_err(|e| format!("cannot open {}: {e}", log_file.display()))?;
     let err = log.try_clone().map_err(|e| format!("{}: {e}", log_file.display()))?;
-    Command::new(&opts.exe)
+    let mut cmd = Command::new(&opts.exe);
+    stop_with_parent(&mut cmd);
+    cmd
         .args(["sweep", "run-one"])
         .arg(dir)
         .args(["--index", &i.to_string(), "--threads", &threads.to_string(), "--backend", &opts.backend])
@@ -179,6 +214,30 @@ fn install_handler() {
         crate::note!("warning: cannot catch Ctrl-C / SIGTERM ({e}): an interrupted sweep will not checkpoint its runs");
     }
 }
+
+/// A child gets SIGTERM when the sweep process dies, also by SIGKILL (it then checkpoints and
+/// stops, as on Ctrl-C), so that a killed sweep leaves no run going on behind it. The sweep
+/// spawns its children from the main thread, which lives as long as the process.
+#[cfg(target_os = "linux")]
+fn stop_with_parent(cmd: &mut Command) {
+    use std::os::unix::process::CommandExt;
+    let parent = std::process::id() as libc::pid_t;
+    // SAFETY: prctl, getppid and raise are async-signal-safe; nothing else runs between fork
+    // and exec.
+    unsafe {
+        cmd.pre_exec(move || {
+            libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGTERM);
+            // The parent died before prctl: stop now.
+            if libc::getppid() != parent {
+                libc::raise(libc::SIGTERM);
+            }
+            Ok(())
+        });
+    }
+}
+
+#[cfg(not(target_os = "linux"))]
+fn stop_with_parent(_cmd: &mut Command) {}
 
 #[cfg(unix)]
 fn terminate(pid: u32) {

@@ -101,6 +101,9 @@ pub fn run_one(dir: &Path, index: usize, threads: usize, backend: BackendChoice)
             Ok(Outcome::Failed)
         }
         Err(e @ RunError::BadInput(_)) => Err(bad(e.to_string())),
+        // Another process runs this point (a second sweep, or a killed sweep's child that is
+        // still stopping): it is running, not failed.
+        Err(e @ RunError::Busy(_)) => Err((e.exit_code(), format!("point {index} is running in another process: {e}"))),
         Err(e) => Err((EXIT_FAILED, e.to_string())),
     }
 }

@@ -111,6 +111,12 @@ pub struct Sweep {
     pub case_file: PathBuf,
 }
 
+/// The most points a sweep may have (each is a run directory and a validated case).
+pub const MAX_POINTS: usize = 10_000;
+/// The longest label of a point: its run directory `runs/NNNNN-LABEL` and log `NNNNN-LABEL.log`
+/// must fit the 255 bytes of a file name.
+pub const MAX_LABEL: usize = 200;
+
 impl Sweep {
     pub fn load(path: &Path) -> Result<Sweep, SpecError> {
         let name = path.display().to_string();
@@ -140,6 +146,20 @@ impl Sweep {
         }
         let axes: Vec<Vec<AxisValue>> =
             s.axes.iter().enumerate().map(|(i, a)| self.axis_values(i, a)).collect::<Result<_, _>>()?;
+        // The size before anything is combined: a grid of a few long axes would not fit in memory.
+        let size = match s.combine {
+            Combine::Grid => axes.iter().try_fold(1usize, |n, a| n.checked_mul(a.len())),
+            Combine::Zip => axes.first().map_or(Some(1), |a| Some(a.len())),
+        };
+        if size.is_none_or(|n| n > MAX_POINTS) {
+            let lens: Vec<String> = axes.iter().map(|a| a.len().to_string()).collect();
+            return Err(SpecError(format!(
+                "{}: field `axis`: the sweep has {} points (axes of {}), more than the {MAX_POINTS} allowed: split it into several sweeps",
+                self.file.display(),
+                size.map_or("too many".to_string(), |n| n.to_string()),
+                lens.join(" × ")
+            )));
+        }
         let combos = combine(&axes, s.combine)
             .map_err(|m| SpecError(format!("{}: field `combine`: {m}", self.file.display())))?;
         let mut points = Vec::with_capacity(combos.len());
@@ -166,12 +186,21 @@ impl Sweep {
                 parameters.push((key, ratio * w1));
             }
         }
+        if label.len() > MAX_LABEL {
+            return Err(what(&format!(
+                "its label has {} characters, more than the {MAX_LABEL} a run directory's name allows: use shorter values or record labels",
+                label.len()
+            )));
+        }
         let set: Vec<String> = self.spec.set.iter().chain(&overrides).cloned().collect();
         Case::load(&self.case_file, &set).map_err(|e| what(&e))?;
         Ok(Point { index, dir: format!("runs/{index:03}-{label}"), label, overrides, parameters })
     }
 
     fn axis_values(&self, i: usize, a: &Axis) -> Result<Vec<AxisValue>, SpecError> {
+        if a.values.as_ref().is_some_and(|v| v.len() > MAX_POINTS) {
+            return Err(self.axis_error(i, "values", format!("more than the {MAX_POINTS} points a sweep may have")));
+        }
         if let Some(records) = &a.records {
             if a.key.is_some() || a.values.is_some() || a.from.is_some() || a.unit.is_some() {
                 return Err(self.axis_error(i, "records", "a record axis takes `records` and `pga` only".into()));
@@ -187,6 +216,9 @@ impl Sweep {
         let values: Vec<toml::Value> = match (&a.values, a.from, a.to, a.points) {
             (Some(v), None, None, None) => v.clone(),
             (None, Some(from), Some(to), Some(n)) => {
+                if n > MAX_POINTS {
+                    return Err(self.axis_error(i, "points", format!("{n} is more than the {MAX_POINTS} points a sweep may have")));
+                }
                 if n < 2 || !from.is_finite() || !to.is_finite() {
                     return Err(self.axis_error(
                         i,
