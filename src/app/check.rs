@@ -78,8 +78,11 @@ pub fn check(loaded: &LoadedCase, gpu_adapter: Option<Option<&str>>) -> Result<(
     let _ = writeln!(s, "dt = {dt:.4e} s, {steps} steps to t = {} s", case.time.end);
     let _ = writeln!(
         s,
-        "time-step limits: acoustic 0.25 h/c0 = {:.3e} s (c0 = {:.2} m/s), viscous 0.125 h² ρ/μ = {:.3e} s, force 0.25 √(h/|f|) = {:.3e} s (|f|max = {fmax:.3} m/s²)",
-        lim.acoustic, r.acoustic_speed, lim.viscous, lim.force
+        "time-step limits: acoustic 0.25 h/c0 = {:.3e} s (c0 = {} m/s), viscous 0.125 h² ρ/μ = {:.3e} s, force 0.25 √(h/|f|) = {:.3e} s (|f|max = {fmax:.3} m/s²)",
+        lim.acoustic,
+        sloshsph_case::numbers::short(r.acoustic_speed),
+        lim.viscous,
+        lim.force
     );
     let _ = writeln!(
         s,

@@ -34,6 +34,6 @@ pub mod staging;
 pub mod study;
 pub mod sweep;
 pub mod tempdir;
-pub mod threads;
 pub mod theory;
+pub mod threads;
 pub mod vtk;

@@ -87,6 +87,13 @@ fn no_checkpoint(dir: &Path) -> String {
 fn changed_case(header: &Header, overrides: &[String]) -> Result<LoadedCase, RunError> {
     for o in overrides {
         let (key, value) = o.split_once('=').map_or((o.as_str(), ""), |(k, v)| (k.trim(), v.trim()));
+        // The checkpointed state holds the fields of its scheme: another kind has other fields.
+        if key == "scheme.kind" && value.trim_matches('"') != header.case.scheme.kind.name() {
+            return Err(bad(format!(
+                "--set {o}: on --resume the scheme's kind cannot change: the checkpoint holds the particle state of {:?}; start a new run with the other scheme",
+                header.case.scheme.kind.name()
+            )));
+        }
         let same_dt = key == "time.dt" && value.parse::<f64>().is_ok_and(|v| v.to_bits() == header.dt.to_bits());
         if !(key.starts_with("scheme.") || key == "time.end" || same_dt) {
             return Err(bad(format!(

@@ -9,6 +9,7 @@ pub mod error;
 pub mod excitation;
 pub mod lines;
 pub mod load;
+pub mod numbers;
 pub mod overrides;
 pub mod records;
 pub mod resolved;

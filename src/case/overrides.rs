@@ -11,6 +11,14 @@ pub(crate) fn apply_override(table: &mut toml::Table, spec: &str) -> Result<(), 
     if key.is_empty() {
         return Err((String::new(), "the key before `=` is empty".into()));
     }
+    // One override sets one key: a line break would smuggle a second assignment into the
+    // TOML that is parsed (and `v = "x"\ngravity = 1` then drops it without a word).
+    if spec.contains(['\n', '\r']) {
+        return Err((
+            key.to_string(),
+            "contains a line break: one --set sets one key; give each key its own --set".into(),
+        ));
+    }
     let parsed: toml::Value = match toml::from_str::<toml::Table>(&format!("v = {value}")) {
         Ok(mut t) => t.remove("v").expect("the key just written"),
         Err(_) => toml::Value::String(value.to_string()),

@@ -128,6 +128,14 @@ pub fn parse_csv(file: &str, text: &str, column: Option<&str>, units: Units) -> 
         message: "no header line and no data".into(),
     })?;
     let names = split(header);
+    // A first line of numbers is data, not a header: reading it as names would drop a sample.
+    if names.iter().all(|n| n.parse::<f64>().is_ok()) {
+        return Err(err(
+            file,
+            hl + 1,
+            "the first line holds numbers: a CSV record starts with a header line naming its columns (e.g. `time,acc`)",
+        ));
+    }
     if names.len() < 2 {
         return Err(err(file, hl + 1, "the header must name a time column and at least one acceleration column"));
     }
@@ -187,14 +195,7 @@ pub fn parse_at2(file: &str, text: &str) -> Result<Record, RecordError> {
             message: "an AT2 file has four header lines and then data".into(),
         });
     }
-    let units = lines[2].to_uppercase();
-    let scale = if units.contains("UNITS OF G") {
-        G0
-    } else if units.contains("CM/S") || units.contains("GAL") {
-        0.01
-    } else {
-        return Err(err(file, 3, format!("the units line {:?} names neither G nor cm/s²", lines[2].trim())));
-    };
+    let scale = at2_units(lines[2]).map_err(|m| err(file, 3, m))?;
     let h = lines[3].to_uppercase().replace(',', " ");
     let (npts, dt) = if h.contains("NPTS=") && h.contains("DT=") {
         let after = |key: &str| h.split(key).nth(1).and_then(|s| s.split_whitespace().next()).unwrap_or("").to_string();
@@ -231,6 +232,30 @@ pub fn parse_at2(file: &str, text: &str) -> Result<Record, RecordError> {
     Ok(Record { t: (0..npts).map(|k| k as f64 * dt).collect(), a })
 }
 
+/// The factor to m/s² of an AT2 units line: an acceleration in g or in cm/s² (`CM/S/S`,
+/// `CM/S2`, `CM/S^2`, `CM/SEC/SEC`, `GAL`). A velocity or displacement series (`CM/S`, `CM`) is
+/// refused: the words are matched whole, not as substrings.
+fn at2_units(line: &str) -> Result<f64, String> {
+    let u = line.to_uppercase();
+    let words: Vec<&str> =
+        u.split(|c: char| c.is_whitespace() || c == ',' || c == '(' || c == ')').filter(|w| !w.is_empty()).collect();
+    let has = |w: &str| words.contains(&w);
+    if has("VELOCITY") || has("DISPLACEMENT") {
+        return Err(format!(
+            "the units line {:?} is of a velocity or displacement series: an AT2 record must be an acceleration (g or cm/s²)",
+            line.trim()
+        ));
+    }
+    let cm_s2 = ["CM/S/S", "CM/S2", "CM/S^2", "CM/S**2", "CM/SEC/SEC", "CM/SEC2", "CM/SEC^2", "CM/SEC**2", "GAL"];
+    if has("G") && (has("OF") || has("UNITS")) {
+        Ok(G0)
+    } else if words.iter().any(|w| cm_s2.contains(w)) {
+        Ok(0.01)
+    } else {
+        Err(format!("the units line {:?} names neither g nor cm/s² (e.g. CM/S/S)", line.trim()))
+    }
+}
+
 /// K-NET / KiK-net ASCII: `Key  value` header lines up to `Memo.`, with `Sampling Freq(Hz)` and
 /// `Scale Factor  A(gal)/B`; then integer counts. Acceleration = count · A/B gal, with the
 /// record's mean removed (the counts carry an offset).
@@ -252,7 +277,19 @@ pub fn parse_knet(file: &str, text: &str) -> Result<Record, RecordError> {
             if den == 0.0 {
                 return Err(err(file, i + 1, "scale denominator is 0"));
             }
-            factor = Some(num / den);
+            // A factor that overflows (1e300/1e-300) or vanishes turns every sample into ∞, NaN or 0.
+            let f = num / den;
+            if !(f.is_finite() && f != 0.0 && crate::validate::f32_representable(f * 0.01)) {
+                return Err(err(
+                    file,
+                    i + 1,
+                    format!(
+                        "scale factor {v:?} = {} gal per count is not usable: it must be a finite, non-zero number the solver's single precision holds",
+                        crate::numbers::short(f)
+                    ),
+                ));
+            }
+            factor = Some(f);
         } else if l.starts_with("Memo.") {
             data_from = Some(i + 1);
             break;

@@ -111,10 +111,27 @@ pub(crate) fn dt(c: &Case) -> f64 {
     match c.time.dt {
         TimeStep::Fixed(dt) => dt,
         TimeStep::Rule(TimeStepRule::Cfl) => {
-            let acoustic = c.time.cfl * h(c) / acoustic_speed(c);
             if c.scheme.kind == SchemeKind::Ono2007 {
-                return acoustic;
+                return cfl_limit(c);
             }
+            // The largest step within the limits that divides the output interval, so that
+            // rows fall on whole steps.
+            let limit = cfl_limit(c);
+            let interval = c.output.timeseries_interval;
+            if interval.is_finite() && interval > 0.0 { interval / (interval / limit).ceil().max(1.0) } else { limit }
+        }
+    }
+}
+
+/// The largest time step `dt = "cfl"` allows: the acoustic limit, and for δ-SPH also the
+/// viscous and body-force limits.
+pub(crate) fn cfl_limit(c: &Case) -> f64 {
+    let acoustic = c.time.cfl * h(c) / acoustic_speed(c);
+    if c.scheme.kind == SchemeKind::Ono2007 {
+        return acoustic;
+    }
+    {
+        {
             let h = h(c);
             let nu = c.fluid.viscosity / c.fluid.density;
             let viscous = if nu > 0.0 { 0.125 * h * h / nu } else { f64::INFINITY };
@@ -125,11 +142,7 @@ pub(crate) fn dt(c: &Case) -> f64 {
                 _ => 0.0,
             };
             let force = 0.25 * (h / (c.gravity + peak.abs())).sqrt();
-            // The largest step within the limits that divides the output interval, so that
-            // rows fall on whole steps.
-            let limit = acoustic.min(viscous).min(force);
-            let interval = c.output.timeseries_interval;
-            if interval.is_finite() && interval > 0.0 { interval / (interval / limit).ceil().max(1.0) } else { limit }
+            acoustic.min(viscous).min(force)
         }
     }
 }

@@ -1,6 +1,7 @@
 //! Validation: the semantic checks of a case, each naming the field and what is allowed, and the
 //! caps that keep a small file from asking for a huge run.
 
+use crate::numbers::short;
 use crate::resolved::{acoustic_speed, dt};
 use crate::schema::*;
 
@@ -160,6 +161,12 @@ impl Case {
                 Attach::Floor | Attach::Roof => (self.tank.width, self.tank.height),
                 Attach::Left | Attach::Right => (self.tank.height, self.tank.width),
             };
+            if b.attach == Attach::Roof && self.tank.top == Top::Open {
+                return err(
+                    &format!("{f}.attach"),
+                    "\"roof\" is not allowed in an open tank (tank.top = \"open\"): there is no roof to attach the plate to".into(),
+                );
+            }
             if !(b.thickness.is_finite() && b.thickness >= dx * (1.0 - 1e-9) && on_lattice(b.thickness)) {
                 return err(
                     &f,
@@ -294,6 +301,19 @@ impl Case {
     /// The time step, settling, gravity ramp and the number of steps.
     fn check_time(&self) -> Result<(), (String, String)> {
         let t = &self.time;
+        // Before the step count: an interval below the CFL step would set dt to it.
+        let interval = self.output.timeseries_interval;
+        pos("output.timeseries_interval", interval, "the output interval (s)")?;
+        let limit = crate::resolved::cfl_limit(self);
+        if matches!(self.time.dt, TimeStep::Rule(TimeStepRule::Cfl)) && interval < limit * (1.0 - 1e-9) {
+            return err(
+                "output.timeseries_interval",
+                format!(
+                    "{} s is shorter than the time step dt = \"cfl\" allows ({limit:.4e} s): the step would shrink to the interval; give an interval of at least that",
+                    short(interval)
+                ),
+            );
+        }
         match t.dt {
             TimeStep::Fixed(dt) => pos("time.dt", dt, "the time step (s)")?,
             TimeStep::Rule(TimeStepRule::Cfl) => {
@@ -340,6 +360,11 @@ impl Case {
     /// One component of the excitation, its fields named under `prefix`.
     fn check_axis(&self, prefix: &str, e: &Excitation) -> Result<(), (String, String)> {
         let t = &self.time;
+        // Checked for every kind: a start of NaN, ∞ or before t = 0 is never meant.
+        let start = e.start.unwrap_or(t.settling);
+        if !(start.is_finite() && start >= 0.0) {
+            return err(&format!("{prefix}.start"), format!("{start} is not allowed: must be a finite time ≥ 0 s"));
+        }
         match e.kind {
             // Amplitude and frequency may stay in the file: `--set excitation.kind=none` then
             // switches the shaking off without editing it.
@@ -373,10 +398,6 @@ impl Case {
                     && !s.is_finite()
                 {
                     return err(&format!("{prefix}.scale"), format!("{s} is not allowed: must be finite"));
-                }
-                let start = e.start.unwrap_or(t.settling);
-                if !(start.is_finite() && start >= 0.0) {
-                    return err(&format!("{prefix}.start"), format!("{start} is not allowed: must be ≥ 0 s"));
                 }
                 if e.format != Some(RecordFileFormat::Csv) && (e.column.is_some() || e.units.is_some()) {
                     return err(
@@ -477,14 +498,20 @@ impl Case {
                 self.excitation.amplitude.unwrap_or(0.0) * self.excitation.omega.unwrap_or(0.0).powi(2),
             ),
             ("excitation.scale", self.excitation.scale.unwrap_or(1.0)),
+            // Terms the solver switches off where they vanish or overflow in f32.
+            ("scheme.phi_factor", self.scheme.phi_factor * self.scheme.h_over_dx() * dx),
+            ("scheme.phi_factor", (self.scheme.phi_factor * self.scheme.h_over_dx() * dx).powi(2)),
+            ("scheme.free_surface_beta", self.scheme.free_surface_beta),
+            ("scheme.free_surface_beta", self.scheme.free_surface_beta * self.fluid.density),
         ];
         for (field, v) in values {
             if !f32_representable(v) {
                 return Err((
                     field.to_string(),
                     format!(
-                        "{} (or a quantity derived from it, {v:e}) is not allowed: the solver computes in single precision, where it would be 0 or ∞ (allowed magnitudes {:e} … {:e})",
+                        "{} (or a quantity derived from it, {}) is not allowed: the solver computes in single precision, where it would be 0 or ∞ (allowed magnitudes {:e} … {:e})",
                         self.value_of(field),
+                        short(v),
                         f32::MIN_POSITIVE,
                         f32::MAX
                     ),
@@ -497,20 +524,22 @@ impl Case {
     /// The value of a field named in a single-precision error.
     fn value_of(&self, field: &str) -> String {
         match field {
-            "gravity" => self.gravity.to_string(),
-            "tank.width" => self.tank.width.to_string(),
-            "tank.height" => self.tank.height.to_string(),
-            "fluid.depth" => self.fluid.depth.to_string(),
-            "fluid.density" => self.fluid.density.to_string(),
-            "fluid.viscosity" => self.fluid.viscosity.to_string(),
-            "particles.spacing" => self.particles.spacing.to_string(),
-            "scheme.alpha_pi" => self.scheme.alpha_pi.to_string(),
-            "scheme.beta_pi" => self.scheme.beta_pi.to_string(),
-            "scheme.eta" => self.scheme.eta.to_string(),
-            "scheme.b" => self.scheme.b.to_string(),
-            "time.dt" => dt(self).to_string(),
-            "excitation.amplitude" => format!("{:?}", self.excitation.amplitude),
-            "excitation.scale" => format!("{:?}", self.excitation.scale),
+            "gravity" => short(self.gravity),
+            "tank.width" => short(self.tank.width),
+            "tank.height" => short(self.tank.height),
+            "fluid.depth" => short(self.fluid.depth),
+            "fluid.density" => short(self.fluid.density),
+            "fluid.viscosity" => short(self.fluid.viscosity),
+            "particles.spacing" => short(self.particles.spacing),
+            "scheme.alpha_pi" => short(self.scheme.alpha_pi),
+            "scheme.beta_pi" => short(self.scheme.beta_pi),
+            "scheme.eta" => short(self.scheme.eta),
+            "scheme.b" => short(self.scheme.b),
+            "scheme.phi_factor" => short(self.scheme.phi_factor),
+            "scheme.free_surface_beta" => short(self.scheme.free_surface_beta),
+            "time.dt" => short(dt(self)),
+            "excitation.amplitude" => self.excitation.amplitude.map_or("none".into(), short),
+            "excitation.scale" => self.excitation.scale.map_or("none".into(), short),
             _ => String::new(),
         }
     }

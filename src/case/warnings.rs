@@ -24,11 +24,11 @@ impl Case {
                 "the excitation starts at {} s, not before time.end = {} s: this run is settling only, \
                  with no shaking. For a short run with shaking shorten {} (e.g. --set {}={}); to settle \
                  only, say so with --set excitation.kind=none",
-                start.1,
-                t.end,
+                crate::numbers::short(start.1),
+                crate::numbers::short(t.end),
                 start.0,
                 start.0,
-                t.end / 2.0
+                crate::numbers::short(t.end / 2.0)
             ),
         )]
     }
@@ -56,13 +56,22 @@ impl LoadedCase {
             ));
         }
         let dt = r.dt;
+        let end = c.time.end;
         let mut rounded = |field: &str, interval: f64, steps: u64| {
+            use crate::numbers::short;
+            // Longer than the run: nothing is rounded that the run would show (and its step
+            // count may be beyond any run's).
+            if interval > end {
+                return;
+            }
             let actual = steps as f64 * dt;
             // Half a per cent is below what a plot or a table shows: only a larger change is said.
             if (actual - interval).abs() > 5e-3 * interval.abs().max(dt) {
                 w.push(format!(
-                    "{}: {field} = {interval} s is not a whole number of steps of {dt:e} s: it is rounded to {steps} steps = {actual} s",
-                    self.file
+                    "{}: {field} = {} s is not a whole number of steps of {dt:e} s: it is rounded to {steps} steps = {} s",
+                    self.file,
+                    short(interval),
+                    short(actual)
                 ));
             }
         };

@@ -6,6 +6,7 @@
 mod common;
 mod reliability_util;
 
+mod adversarial;
 mod cli;
 mod docs;
 mod imports;

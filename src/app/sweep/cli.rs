@@ -122,12 +122,11 @@ pub fn main(args: SweepArgs) -> ExitCode {
 }
 
 fn run_one(dir: &Path, index: usize, threads: Option<usize>, backend: SweepBackend) -> ExitCode {
-    let threads = match crate::threads::count(
-        threads.or_else(|| std::env::var("SLURM_CPUS_PER_TASK").ok()?.parse().ok()),
-    ) {
-        Ok(t) => t,
-        Err(e) => return fail(EXIT_BAD_INPUT, e),
-    };
+    let threads =
+        match crate::threads::count(threads.or_else(|| std::env::var("SLURM_CPUS_PER_TASK").ok()?.parse().ok())) {
+            Ok(t) => t,
+            Err(e) => return fail(EXIT_BAD_INPUT, e),
+        };
     if let Err(e) = ctrlc::set_handler(|| crate::run::STOP.store(true, std::sync::atomic::Ordering::SeqCst)) {
         crate::note!("warning: cannot catch Ctrl-C / SIGTERM ({e}); an interrupted run will not checkpoint");
     }

@@ -170,8 +170,7 @@ fn spawn(dir: &Path, m: &Manifest, i: usize, threads: usize, opts: &LocalOptions
     let err = log.try_clone().map_err(|e| format!("{}: {e}", log_file.display()))?;
     let mut cmd = Command::new(&opts.exe);
     stop_with_parent(&mut cmd);
-    cmd
-        .args(["sweep", "run-one"])
+    cmd.args(["sweep", "run-one"])
         .arg(dir)
         .args(["--index", &i.to_string(), "--threads", &threads.to_string(), "--backend", &opts.backend])
         .stdin(Stdio::null())

@@ -217,7 +217,11 @@ impl Sweep {
             (Some(v), None, None, None) => v.clone(),
             (None, Some(from), Some(to), Some(n)) => {
                 if n > MAX_POINTS {
-                    return Err(self.axis_error(i, "points", format!("{n} is more than the {MAX_POINTS} points a sweep may have")));
+                    return Err(self.axis_error(
+                        i,
+                        "points",
+                        format!("{n} is more than the {MAX_POINTS} points a sweep may have"),
+                    ));
                 }
                 if n < 2 || !from.is_finite() || !to.is_finite() {
                     return Err(self.axis_error(
