@@ -4,22 +4,27 @@ use super::*;
 use std::fs;
 use std::os::unix::fs::symlink;
 
-/// A `particles/000000.csv.tmp` link planted in a run directory: `--force` leaves the victim
-/// alone (the snapshot CSV was written into it).
+/// A `particles/000000.csv.tmp` link planted in a run directory: the run with `--force`
+/// leaves the victim alone (the snapshot CSV was written into it) and stops (exit 2).
 #[test]
 fn a_planted_snapshot_tmp_link_is_never_written_through() {
     let d = sloshsph::tempdir::tempdir().unwrap();
     let dir = d.path();
-    tiny_run(dir, "r", "0.2");
-    fs::write(dir.join("victim"), "victim\n").unwrap();
-    let _ = fs::remove_file(dir.join("r/particles/000000.csv"));
-    symlink(dir.join("victim"), dir.join("r/particles/000000.csv.tmp")).unwrap();
+    // An earlier run without snapshots: its manifest lists no snapshot, so `--force` leaves a
+    // link of that name alone and the new run must not write through it.
     let p = paper();
+    let mut first = vec!["run", p.as_str(), "--out", "r", "--backend", "cpu", "--quiet", "--set", "time.end=0.2"];
+    first.extend(["--set", "output.snapshot_interval=0"]);
+    first.extend(TINY);
+    assert!(cmd_in(dir, &first, 120).status.success());
+    fs::write(dir.join("victim"), "victim\n").unwrap();
+    symlink(dir.join("victim"), dir.join("r/particles/000000.csv.tmp")).unwrap();
     let mut args =
         vec!["run", p.as_str(), "--out", "r", "--backend", "cpu", "--quiet", "--force", "--set", "time.end=0.2"];
     args.extend(TINY);
-    let _ = cmd_in(dir, &args, 120);
+    let o = cmd_in(dir, &args, 120);
     assert_eq!(fs::read_to_string(dir.join("victim")).unwrap(), "victim\n");
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
 }
 
 /// On `--resume`, links planted as the temporary files of the summary, the manifest and the
