@@ -9,6 +9,10 @@
 //! the raw probes); `report`, `report3d`, `compare`, `plot` (figures and tables), `theory`
 //! (Housner, linear potential flow, the cylinder, the two-mass model), `design` (design
 //! quantities); `sweep` (many runs), `study` (spacing), `bench`, `check`; `exit` (codes).
+//! The rules every command obeys (docs/reliability.md): `console` (printing that cannot fail),
+//! `exclusive` (no write through a link), `run_dir` and `staging` (who owns an output
+//! directory), `threads` (the `--threads` rule), `auto_note` (what `auto` says); the bounded
+//! reader is the case crate's `bounded`.
 
 pub mod auto_note;
 pub mod bench;

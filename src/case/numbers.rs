@@ -27,7 +27,7 @@ mod tests {
         assert_eq!(short(1e-300), "1e-300");
         assert_eq!(short(0.5), "0.5");
         assert_eq!(short(12.0), "12");
-        assert_eq!(short(8.42080756222347136e17), "8.42081e17");
+        assert_eq!(short(8.420807562e17), "8.42081e17");
         assert_eq!(short(f64::NAN), "NaN");
     }
 }

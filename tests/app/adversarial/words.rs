@@ -49,7 +49,7 @@ fn a_resumed_run_counts_only_its_own_steps() {
     let ran: u64 = line.split_whitespace().nth(1).unwrap().parse().unwrap();
     assert!(ran < 3000, "{line}");
     assert!(line.contains("from the checkpoint's step"), "{line}");
-    assert!(line.contains(&format!("to 3000")), "{line}");
+    assert!(line.contains("to 3000"), "{line}");
     assert_eq!(
         ran + line.split("step ").nth(1).unwrap().split_whitespace().next().unwrap().parse::<u64>().unwrap(),
         3000,
