@@ -57,6 +57,50 @@ fn a_resumed_run_counts_only_its_own_steps() {
     );
 }
 
+/// `text` with the version in "llvmpipe (LLVM 15.0.6, 256 bits)" left out (it differs between
+/// Mesa builds).
+fn without_versions(text: &str) -> String {
+    let mut out = String::new();
+    let mut rest = text;
+    while let Some(i) = rest.find("llvmpipe (") {
+        out.push_str(&rest[..i + "llvmpipe".len()]);
+        rest = &rest[i + "llvmpipe (".len()..];
+        rest = rest.find(')').map_or("", |j| &rest[j + 1..]);
+    }
+    out + rest
+}
+
+/// The `auto` line a tiny run prints, with `env` set.
+fn auto_note(dir: &Path, out: &str, env: &[(&str, &str)]) -> String {
+    let p = paper();
+    let mut args = vec!["run", p.as_str(), "--out", out, "--set", "time.end=0.05"];
+    args.extend(TINY);
+    let mut cmd = sloshsph();
+    cmd.current_dir(dir).args(&args);
+    for (k, v) in env {
+        cmd.env(k, v);
+    }
+    let o = bounded(&mut cmd, 120).unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    text(&o).lines().find(|l| l.starts_with("auto:")).unwrap_or_default().to_string()
+}
+
+/// The README's example `auto` lines are those a run prints, with and without a Vulkan driver
+/// (on a machine without a hardware GPU).
+#[test]
+fn the_readme_shows_the_auto_note_as_printed() {
+    let d = sloshsph::tempdir::tempdir().unwrap();
+    let readme = without_versions(&std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap());
+    let no_vk = [("VK_ICD_FILENAMES", "/nonexistent.json"), ("VK_DRIVER_FILES", "/nonexistent.json")];
+    for (out, env) in [("a", &[][..]), ("b", &no_vk[..])] {
+        let note = auto_note(d.path(), out, env);
+        if note.contains("a hardware GPU is present") {
+            continue;
+        }
+        assert!(readme.contains(&without_versions(&note)), "README does not show the line printed here: {note}");
+    }
+}
+
 /// With no Vulkan driver the `auto` note names the GL adapter wgpu sees (llvmpipe) and the CPU
 /// backend, not "wgpu sees no adapter" (when wgpu sees none at all, it says so).
 #[test]
