@@ -17,6 +17,11 @@ pub fn short(v: f64) -> String {
     }
 }
 
+/// Whether `v` survives the conversion to f32: finite, and 0 or at least the smallest normal.
+pub fn f32_representable(v: f64) -> bool {
+    v.is_finite() && (v == 0.0 || (v.abs() >= f32::MIN_POSITIVE as f64 && v.abs() <= f32::MAX as f64))
+}
+
 #[cfg(test)]
 mod tests {
     use super::short;

@@ -279,7 +279,7 @@ pub fn parse_knet(file: &str, text: &str) -> Result<Record, RecordError> {
             }
             // A factor that overflows (1e300/1e-300) or vanishes turns every sample into ∞, NaN or 0.
             let f = num / den;
-            if !(f.is_finite() && f != 0.0 && crate::validate::f32_representable(f * 0.01)) {
+            if !(f.is_finite() && f != 0.0 && crate::numbers::f32_representable(f * 0.01)) {
                 return Err(err(
                     file,
                     i + 1,

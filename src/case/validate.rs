@@ -552,10 +552,7 @@ pub const MAX_PARTICLES: usize = 64_000_000;
 /// Upper bound on the size of a case file, bytes.
 pub const MAX_CASE_BYTES: u64 = 16 << 20;
 
-/// Whether `v` survives the conversion to f32: finite, and 0 or at least the smallest normal.
-pub fn f32_representable(v: f64) -> bool {
-    v.is_finite() && (v == 0.0 || (v.abs() >= f32::MIN_POSITIVE as f64 && v.abs() <= f32::MAX as f64))
-}
+pub use crate::numbers::f32_representable;
 
 /// Upper bound on the number of steps of one run.
 pub const MAX_STEPS: f64 = 1.0e9;
