@@ -58,7 +58,13 @@ fn entries(dir: &Path) -> Result<Vec<String>, RunError> {
 /// directory itself, never reached through a link (a dangling link would create a file
 /// elsewhere) and never a FIFO (whose open would block).
 fn lock(dir: &Path) -> Result<File, RunError> {
-    let path = dir.join(LOCK);
+    lock_file(&dir.join(LOCK), dir)
+}
+
+/// Takes the exclusive lock of the lock file `path`, which guards `what` (the same rules as the
+/// directory's lock: a regular file, never a link or a FIFO).
+pub fn lock_file(path: &Path, what: &Path) -> Result<File, RunError> {
+    let (path, dir) = (path.to_path_buf(), what);
     let not_a_lock = || {
         RunError::BadInput(format!(
             "{} is not a regular file (a link, FIFO or directory): a sloshsph lock is never followed or replaced; remove it or choose another directory",

@@ -35,15 +35,11 @@ fn planted_tmp_links_on_resume_leave_their_targets_alone() {
     let dir = d.path();
     for tmp in ["summary.json.tmp", ".sloshsph-manifest.json.tmp", "checkpoint.bin.tmp"] {
         let r = dir.join(format!("r-{tmp}"));
-        crate::reliability_util::interrupted_run(&r, "20", &["--set", "particles.spacing=0.05"]);
+        crate::reliability_util::interrupted_run(&r, "3", &["--set", "particles.spacing=0.05"]);
         let victim = dir.join(format!("victim-{tmp}"));
         fs::write(&victim, "victim\n").unwrap();
         symlink(&victim, r.join(tmp)).unwrap();
-        let o = cmd_in(
-            dir,
-            &["run", "--resume", r.to_str().unwrap(), "--backend", "cpu", "--quiet", "--set", "time.end=0.4"],
-            120,
-        );
+        let o = cmd_in(dir, &["run", "--resume", r.to_str().unwrap(), "--backend", "cpu", "--quiet"], 120);
         assert!(o.status.success(), "{tmp}: {}", text(&o));
         assert_eq!(fs::read_to_string(&victim).unwrap(), "victim\n", "{tmp}");
     }

@@ -59,7 +59,11 @@ fn a_killed_sweep_stops_its_children_and_reruns_cleanly() {
     let mut parent =
         sloshsph().current_dir(dir).args(args).stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap();
     let t0 = Instant::now();
-    while !fs::read_dir(dir.join("sw/runs")).is_ok_and(|rd| rd.count() == 2) && t0.elapsed() < Duration::from_secs(60) {
+    let runs = || {
+        fs::read_dir(dir.join("sw/runs"))
+            .map_or(0, |rd| rd.filter(|e| e.as_ref().is_ok_and(|e| e.path().is_dir())).count())
+    };
+    while runs() < 2 && t0.elapsed() < Duration::from_secs(60) {
         std::thread::sleep(Duration::from_millis(20));
     }
     std::thread::sleep(Duration::from_millis(500));
