@@ -47,12 +47,16 @@ impl Backend {
 enum Study {
     /// Run CASE at dx/k for each k and compare the wave heights and wall loads with the finest.
     Spacing {
+        /// The case file (TOML) to refine.
+        #[arg(value_name = "CASE")]
         case: PathBuf,
+        /// Refinement factors k: each run at spacing dx/k, h scaled, a fixed dt scaled by 1/k.
         #[arg(long, value_delimiter = ',', default_value = "1,2,4")]
         factors: Vec<u32>,
         /// Output directory (default: the case's output.directory + "-spacing").
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Where the runs compute (as for `run`).
         #[arg(long, value_enum, default_value = "auto")]
         backend: Backend,
         /// Override a case field (as for `run`).
@@ -61,6 +65,7 @@ enum Study {
         /// Replace the run files of earlier studies in the output directory.
         #[arg(long)]
         force: bool,
+        /// Print nothing but errors and warnings.
         #[arg(long)]
         quiet: bool,
     },
@@ -68,8 +73,11 @@ enum Study {
 
 #[derive(Clone, Copy, ValueEnum)]
 enum BenchWhich {
+    /// wgpu compute shaders only.
     Gpu,
+    /// The CPU backend only.
     Cpu,
+    /// Both, GPU first.
     Both,
 }
 
@@ -86,8 +94,13 @@ enum Command {
         #[command(subcommand)]
         study: Study,
     },
-    /// Write RUN_DIR/report/: the paper's figures and a table of numbers from a finished run.
-    Report { run_dir: PathBuf },
+    /// Write RUN_DIR/report/: the paper's figures and a table of numbers from a finished run;
+    /// what the run cannot give is listed with the reason.
+    Report {
+        /// The run's output directory (holding summary.json and timeseries.csv).
+        #[arg(value_name = "RUN_DIR")]
+        run_dir: PathBuf,
+    },
     /// Overlay runs of one tank (e.g. the two schemes): wave height and left-wall load against
     /// linear theory, with per-period peaks (compare.md).
     Compare {
@@ -110,8 +123,8 @@ enum Command {
 
 #[derive(clap::Args)]
 struct RunArgs {
-    /// The case file (TOML); not with --resume.
-    #[arg(required_unless_present = "resume")]
+    /// The case file (TOML; docs/case-format.md); not with --resume.
+    #[arg(required_unless_present = "resume", value_name = "CASE")]
     case: Option<PathBuf>,
     /// Continue the run in RUN_DIR from its checkpoint.bin (same backend and adapter for
     /// bit-identical results).
@@ -120,6 +133,7 @@ struct RunArgs {
     /// Output directory (default: the case's output.directory).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Where the run computes.
     #[arg(long, value_enum, default_value = "auto")]
     backend: Backend,
     /// Pick the GPU adapter whose name contains NAME (see `sloshsph adapters`).
@@ -140,7 +154,7 @@ struct RunArgs {
     /// Replace the run files in a non-empty output directory.
     #[arg(long)]
     force: bool,
-    /// Print nothing but errors.
+    /// Print nothing but errors and warnings.
     #[arg(long)]
     quiet: bool,
     /// Write the report (`sloshsph report`) at the end of the run.
@@ -150,12 +164,16 @@ struct RunArgs {
 
 #[derive(clap::Args)]
 struct CheckArgs {
+    /// The case file (TOML; docs/case-format.md).
+    #[arg(value_name = "CASE")]
     case: PathBuf,
+    /// Override a case field: --set time.end=3.0 (repeatable; as for `run`).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
-    /// Also open a GPU adapter (optionally by name) and check its limits.
+    /// Also open a GPU adapter and check its limits.
     #[arg(long)]
     gpu: bool,
+    /// Open the GPU adapter whose name contains NAME (implies --gpu; see `sloshsph adapters`).
     #[arg(long, value_name = "NAME")]
     adapter: Option<String>,
 }
@@ -168,6 +186,7 @@ struct BenchArgs {
     /// Override a field of the base case (as for `run`), e.g. a coarser particles.spacing.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
+    /// The backends to measure.
     #[arg(long, value_enum, default_value = "both")]
     backend: BenchWhich,
     /// Refinement factors: spacing dx/k, h scaled, dt/k.
@@ -176,13 +195,16 @@ struct BenchArgs {
     /// Timed steps per size (after the warm-up).
     #[arg(long, default_value_t = 200)]
     steps: u64,
+    /// Untimed steps per size before the timed ones.
     #[arg(long, default_value_t = 20)]
     warmup: u64,
     /// CSV of results; the plot is written beside it as .svg.
     #[arg(long, default_value = "bench.csv")]
     out: PathBuf,
+    /// Pick the GPU adapter whose name contains NAME (see `sloshsph adapters`).
     #[arg(long, value_name = "NAME")]
     adapter: Option<String>,
+    /// Workgroup size of the GPU particle passes.
     #[arg(long, default_value_t = sloshsph_facade::DEFAULT_WORKGROUP, value_parser = clap::value_parser!(u32).range(1..=256))]
     workgroup: u32,
     /// Worker threads for the CPU backend (default: all cores).
@@ -191,6 +213,14 @@ struct BenchArgs {
     /// Skip CPU sizes estimated to take longer than this, s.
     #[arg(long, default_value_t = 60.0)]
     cpu_limit: f64,
+    /// Print per pass its time, dispatches a step, the bytes it must move a particle and the
+    /// fraction of the memory bandwidth it reaches (also written as FILE.passes.csv).
+    #[arg(long)]
+    profile: bool,
+    /// The memory bandwidth the profile compares with, GB/s (default: the host's, measured, for
+    /// the CPU backend; give the device's for a GPU, e.g. 3350 for an H100 SXM).
+    #[arg(long, value_name = "GB/S")]
+    bandwidth: Option<f64>,
 }
 
 /// A rayon pool that joins its worker threads when dropped, before main returns. The GPU backend
@@ -277,21 +307,35 @@ fn install_signal_handler() {
     }
 }
 
+/// "wrote FILE", then what the report or comparison left out, one line each, with the reason.
+fn print_written(w: &crate::written::Written) {
+    crate::say!("wrote {}", w.path.display());
+    for item in &w.left_out {
+        crate::say!("left out: {item}");
+    }
+}
+
 /// `sloshsph report DIR`: DIR must be a run directory (its manifest and lock); the report's
 /// files are staged, then each moved into DIR/report/ and recorded in the run's manifest (so
-/// that `--force` removes them); a file there that the run did not write stops it.
-fn report_in(run_dir: &std::path::Path) -> Result<PathBuf, (u8, String)> {
+/// that `--force` removes them); a file there that the run did not write stops it. Returns the
+/// path of report.md in DIR and what the report left out.
+fn report_in(run_dir: &std::path::Path) -> Result<crate::written::Written, (u8, String)> {
     let code = |e: crate::exit::RunError| (e.exit_code(), e.to_string());
     let mut owner = crate::run_dir::RunDir::open(run_dir).map_err(code)?;
     let stage = crate::staging::Staging::new(&mut owner).map_err(code)?;
-    crate::report::report(run_dir, stage.path()).map_err(|e| (exit::FAILED, e))?;
+    let staged = crate::report::report(run_dir, stage.path()).map_err(|e| (exit::FAILED, e))?;
     stage.publish(&mut owner).map_err(code)?;
-    Ok(run_dir.join("report").join("report.md"))
+    Ok(crate::written::Written { path: run_dir.join("report").join("report.md"), left_out: staged.left_out })
 }
 
 /// `sloshsph compare DIR… --out OUT`: OUT is owned as a run's directory is (empty, or with
 /// `--force` the files of the earlier comparison replaced); the files are staged, then moved in.
-fn compare_in(run_dirs: &[PathBuf], out: &std::path::Path, force: bool) -> Result<PathBuf, (u8, String)> {
+/// Returns the path of compare.md in OUT and what the comparison left out.
+fn compare_in(
+    run_dirs: &[PathBuf],
+    out: &std::path::Path,
+    force: bool,
+) -> Result<crate::written::Written, (u8, String)> {
     let code = |e: crate::exit::RunError| (e.exit_code(), e.to_string());
     // The inputs first: a run that cannot be read is refused before OUT is touched.
     for d in run_dirs {
@@ -299,9 +343,9 @@ fn compare_in(run_dirs: &[PathBuf], out: &std::path::Path, force: bool) -> Resul
     }
     let mut owner = crate::run_dir::RunDir::create(out, force).map_err(code)?;
     let stage = crate::staging::Staging::new(&mut owner).map_err(code)?;
-    crate::compare::compare(run_dirs, stage.path()).map_err(|e| (exit::BAD_INPUT, e))?;
+    let staged = crate::compare::compare(run_dirs, stage.path()).map_err(|e| (exit::BAD_INPUT, e))?;
     stage.publish(&mut owner).map_err(code)?;
-    Ok(out.join("compare.md"))
+    Ok(crate::written::Written { path: out.join("compare.md"), left_out: staged.left_out })
 }
 
 /// Runs the command line.
@@ -331,16 +375,16 @@ pub fn main() -> ExitCode {
         Command::Compare { run_dirs, out, force } => {
             let out = out.unwrap_or_else(|| PathBuf::from("compare"));
             match compare_in(&run_dirs, &out, force) {
-                Ok(p) => {
-                    crate::say!("wrote {}", p.display());
+                Ok(w) => {
+                    print_written(&w);
                     ExitCode::SUCCESS
                 }
                 Err((code, e)) => fail(code, e),
             }
         }
         Command::Report { run_dir } => match report_in(&run_dir) {
-            Ok(p) => {
-                crate::say!("wrote {}", p.display());
+            Ok(w) => {
+                print_written(&w);
                 ExitCode::SUCCESS
             }
             Err((code, e)) => fail(code, e),
@@ -384,7 +428,12 @@ fn cmd_run(
         Ok(s) if s.status == "completed" => {
             if report {
                 match report_in(&opts.out_dir) {
-                    Ok(p) => crate::note!("report: {}", p.display()),
+                    Ok(w) => {
+                        crate::note!("report: {}", w.path.display());
+                        for item in w.left_out.iter().filter(|_| !opts.quiet) {
+                            crate::note!("report: left out: {item}");
+                        }
+                    }
                     Err((code, e)) => {
                         return fail(code, format!("the run completed but its report failed: {e}"));
                     }
@@ -420,7 +469,21 @@ fn cmd_check(CheckArgs { case, set, gpu, adapter }: CheckArgs) -> ExitCode {
 
 /// `sloshsph bench`.
 fn cmd_bench(
-    BenchArgs { case, set, backend, factors, steps, warmup, out, adapter, workgroup, threads, cpu_limit }: BenchArgs,
+    BenchArgs {
+        case,
+        set,
+        backend,
+        factors,
+        steps,
+        warmup,
+        out,
+        adapter,
+        workgroup,
+        threads,
+        cpu_limit,
+        profile,
+        bandwidth,
+    }: BenchArgs,
 ) -> ExitCode {
     use crate::bench::{BenchBackend, BenchOptions, bench, table};
     let loaded = match load_case(&case, &set) {
@@ -453,7 +516,22 @@ fn cmd_bench(
         Ok(p) => p,
         Err(e) => return fail(exit::FAILED, format!("cannot start {threads} threads: {e}")),
     };
-    let opts = BenchOptions { backends, factors, steps, warmup, out, adapter, workgroup, cpu_limit_s: cpu_limit };
+    if bandwidth.is_some_and(|b| !(b.is_finite() && b > 0.0)) {
+        return fail(exit::BAD_INPUT, "--bandwidth must be a positive number of GB/s");
+    }
+    let bandwidth = bandwidth.map(|b| b * 1e9);
+    let opts = BenchOptions {
+        backends,
+        factors,
+        steps,
+        warmup,
+        out,
+        adapter,
+        workgroup,
+        cpu_limit_s: cpu_limit,
+        profile,
+        bandwidth,
+    };
     match pool.install(|| bench(&loaded, &opts)) {
         Ok(rows) => {
             crate::console::out_text(&table(&rows));
