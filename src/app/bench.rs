@@ -186,9 +186,9 @@ fn profile(base: &LoadedCase, opts: &BenchOptions, rows: &[BenchRow]) -> Result<
         let passes = crate::profile::of_row(&times, &crate::cores::of(&case).pass_costs(&case));
         let bw = opts.bandwidth.or(if row.backend == "cpu" { host } else { None });
         match bw {
-            Some(bw) => print!("{}", crate::profile::table(&times, &passes, bw)),
+            Some(bw) => crate::console::out_text(&crate::profile::table(&times, &passes, bw)),
             None => {
-                println!("{} k = {}: give --bandwidth GB/s (the device's) for the fraction", row.backend, row.factor)
+                crate::say!("{} k = {}: give --bandwidth GB/s (the device's) for the fraction", row.backend, row.factor)
             }
         }
         bandwidths.push(bw.unwrap_or(f64::NAN));
@@ -196,7 +196,7 @@ fn profile(base: &LoadedCase, opts: &BenchOptions, rows: &[BenchRow]) -> Result<
     }
     let path = opts.out.with_extension("passes.csv");
     crate::profile::write_csv(&path, &all, &bandwidths)?;
-    println!("wrote {}", path.display());
+    crate::say!("wrote {}", path.display());
     Ok(())
 }
 

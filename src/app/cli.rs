@@ -503,6 +503,14 @@ fn cmd_bench(
             ),
         );
     }
+    // --profile also writes FILE.passes.csv, a new file as well: refused before the bench runs.
+    let passes_csv = out.with_extension("passes.csv");
+    if profile && std::fs::symlink_metadata(&passes_csv).is_ok() {
+        return fail(
+            exit::BAD_INPUT,
+            format!("{} exists: bench does not overwrite; remove it or choose another --out", passes_csv.display()),
+        );
+    }
     let threads = match thread_count(threads) {
         Ok(t) => t,
         Err(code) => return code,

@@ -105,9 +105,10 @@ pub fn table(row: &RowTimes, passes: &[PassProfile], bandwidth: f64) -> String {
     s
 }
 
-/// Writes every row's passes as CSV (one line a pass of a row).
+/// Writes every row's passes as CSV (one line a pass of a row), a new file created exclusively
+/// and never through a link (`crate::exclusive`).
 pub fn write_csv(path: &Path, rows: &[(RowTimes, Vec<PassProfile>)], bandwidth: &[f64]) -> Result<(), String> {
-    let mut w = csv::Writer::from_path(path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
+    let mut w = csv::Writer::from_writer(Vec::new());
     let header = ["backend", "factor", "particles", "pass", "us_per_step", "dispatches", "bytes_per_particle"];
     let mut header: Vec<&str> = header.to_vec();
     header.extend(["gb_per_s", "bandwidth_gb_per_s", "fraction_of_bandwidth"]);
@@ -129,5 +130,6 @@ pub fn write_csv(path: &Path, rows: &[(RowTimes, Vec<PassProfile>)], bandwidth: 
             .map_err(|e| e.to_string())?;
         }
     }
-    w.flush().map_err(|e| e.to_string())
+    let bytes = w.into_inner().map_err(|e| e.to_string())?;
+    crate::exclusive::write_new(path, &bytes)
 }
