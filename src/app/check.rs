@@ -72,8 +72,9 @@ fn above_acoustic_limit((case, r): (&Case, &Resolved), ratio: f64) -> Option<Str
     ))
 }
 
-/// The report `check` prints; `gpu_adapter`: also open the adapter and check its limits.
-pub fn check(loaded: &LoadedCase, gpu_adapter: Option<Option<&str>>) -> Result<String, String> {
+/// The report `check` prints; `gpu_adapter`: also open the adapter and check its limits (an
+/// adapter that cannot be opened comes back beside the report, for exit status 3).
+pub fn check(loaded: &LoadedCase, gpu_adapter: Option<Option<&str>>) -> Result<(String, Option<String>), String> {
     let (case, r) = (&loaded.case, &loaded.resolved);
     let forcing = Forcing::from_case(case).map_err(|e| e.to_string())?;
     let core = crate::cores::of(case);
@@ -96,8 +97,11 @@ pub fn check(loaded: &LoadedCase, gpu_adapter: Option<Option<&str>>) -> Result<S
     let _ = writeln!(s, "dt = {dt:.4e} s, {steps} steps to t = {} s", case.time.end);
     let _ = writeln!(
         s,
-        "time-step limits: acoustic 0.25 h/c0 = {:.3e} s (c0 = {:.2} m/s), viscous 0.125 h² ρ/μ = {:.3e} s, force 0.25 √(h/|f|) = {:.3e} s (|f|max = {fmax:.3} m/s²)",
-        lim.acoustic, r.acoustic_speed, lim.viscous, lim.force
+        "time-step limits: acoustic 0.25 h/c0 = {:.3e} s (c0 = {} m/s), viscous 0.125 h² ρ/μ = {:.3e} s, force 0.25 √(h/|f|) = {:.3e} s (|f|max = {fmax:.3} m/s²)",
+        lim.acoustic,
+        sloshsph_case::numbers::short(r.acoustic_speed),
+        lim.viscous,
+        lim.force
     );
     let _ = writeln!(
         s,
@@ -129,10 +133,14 @@ pub fn check(loaded: &LoadedCase, gpu_adapter: Option<Option<&str>>) -> Result<S
     } else {
         writeln!(s, "grid: {nx} × {ny} cells of {:.5} m", layout.grid_cell)
     };
+    let mut gpu_failure = None;
     if let Some(adapter) = gpu_adapter {
-        let _ = writeln!(s, "GPU: {}", core.check_gpu(case, adapter));
+        match core.check_gpu(case, adapter) {
+            Ok(ok) => _ = writeln!(s, "GPU: {ok}"),
+            Err(e) => gpu_failure = Some(e),
+        }
     }
-    Ok(s)
+    Ok((s, gpu_failure))
 }
 
 /// The largest body force over the run, sampled at the steps (every step up to 10⁶ samples).

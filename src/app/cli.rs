@@ -34,6 +34,8 @@ enum Backend {
 impl Backend {
     fn choice(self, adapter: Option<String>, profile: bool, workgroup: u32) -> BackendChoice {
         match self {
+            // An adapter named is an adapter asked for: it runs there or exits 3.
+            Backend::Auto if adapter.is_some() => BackendChoice::Gpu { adapter, profile, workgroup },
             Backend::Auto => BackendChoice::Auto { adapter },
             Backend::Gpu => BackendChoice::Gpu { adapter, profile, workgroup },
             Backend::Cpu => BackendChoice::Cpu,
@@ -108,6 +110,9 @@ enum Command {
         /// Where to write the figures and compare.md (default: ./compare).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Replace the files of an earlier comparison in the output directory.
+        #[arg(long)]
+        force: bool,
     },
     /// Sweeps: `sweep SWEEP.toml` runs every point (locally or as a Slurm job array);
     /// `sweep run-one`, `sweep status`, `sweep collect` (docs/sweeps.md).
@@ -262,32 +267,25 @@ impl Drop for JoinedPool {
 /// Prints the case's warnings.
 fn load_case(path: &std::path::Path, set: &[String]) -> Result<sloshsph_case::LoadedCase, ExitCode> {
     let loaded = Case::load(path, set).map_err(|e| {
-        eprintln!("error: {e}");
+        crate::note!("error: {e}");
         ExitCode::from(exit::BAD_INPUT)
     })?;
     for w in loaded.warnings() {
-        eprintln!("warning: {w}");
+        crate::note!("warning: {w}");
     }
     for (field, message) in loaded.case.warnings() {
-        eprintln!("warning: {}: {field}: {message}", path.display());
+        crate::note!("warning: {}: {field}: {message}", path.display());
     }
     Ok(loaded)
 }
 
-/// `--threads`: from 1 to 4 × the cores (more only slows the run down, and very many threads
-/// cannot start).
+/// `--threads` (`crate::threads`), or exit status 2.
 fn thread_count(threads: Option<usize>) -> Result<usize, ExitCode> {
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let n = threads.unwrap_or(cores);
-    if n == 0 || n > 4 * cores {
-        eprintln!("error: --threads {n} is not allowed: from 1 to {} (4 × the {cores} cores)", 4 * cores);
-        return Err(ExitCode::from(exit::BAD_INPUT));
-    }
-    Ok(n)
+    crate::threads::count(threads).map_err(|e| fail(exit::BAD_INPUT, e))
 }
 
 fn fail(code: u8, message: impl std::fmt::Display) -> ExitCode {
-    eprintln!("error: {message}");
+    crate::note!("error: {message}");
     ExitCode::from(code)
 }
 
@@ -298,41 +296,56 @@ fn fail(code: u8, message: impl std::fmt::Display) -> ExitCode {
 fn install_signal_handler() {
     let handler = || {
         if crate::run::STOP.swap(true, std::sync::atomic::Ordering::SeqCst) {
-            eprintln!("second interrupt: exiting now (resume from the last checkpoint, if any)");
+            crate::note!("second interrupt: exiting now (resume from the last checkpoint, if any)");
             // SAFETY: _exit ends the process without running exit handlers or destructors,
             // which could run while the other threads still use the libraries they tear down.
             unsafe { libc::_exit(exit::INTERRUPTED as i32) };
         }
     };
     if let Err(e) = ctrlc::set_handler(handler) {
-        eprintln!("warning: cannot catch Ctrl-C / SIGTERM ({e}); an interrupted run will not checkpoint");
+        crate::note!("warning: cannot catch Ctrl-C / SIGTERM ({e}); an interrupted run will not checkpoint");
     }
 }
 
 /// "wrote FILE", then what the report or comparison left out, one line each, with the reason.
 fn print_written(w: &crate::written::Written) {
-    println!("wrote {}", w.path.display());
+    crate::say!("wrote {}", w.path.display());
     for item in &w.left_out {
-        println!("left out: {item}");
+        crate::say!("left out: {item}");
     }
 }
 
-/// `sloshsph report DIR`, with the report's files recorded in the run's manifest (so that
-/// `--force` removes them) when DIR is a run directory.
+/// `sloshsph report DIR`: DIR must be a run directory (its manifest and lock); the report's
+/// files are staged, then each moved into DIR/report/ and recorded in the run's manifest (so
+/// that `--force` removes them); a file there that the run did not write stops it. Returns the
+/// path of report.md in DIR and what the report left out.
 fn report_in(run_dir: &std::path::Path) -> Result<crate::written::Written, (u8, String)> {
-    let mut owner = match crate::run_dir::RunDir::open(run_dir) {
-        Ok(d) => Some(d),
-        Err(e @ crate::exit::RunError::Busy(_)) => return Err((e.exit_code(), e.to_string())),
-        Err(_) => None,
-    };
-    let before = crate::run_dir::listing(run_dir, "report");
-    let res = crate::report::report(run_dir);
-    if let Some(d) = owner.as_mut()
-        && let Err(e) = d.adopt_changed("report", &before)
-    {
-        return Err((e.exit_code(), e.to_string()));
+    let code = |e: crate::exit::RunError| (e.exit_code(), e.to_string());
+    let mut owner = crate::run_dir::RunDir::open(run_dir).map_err(code)?;
+    let stage = crate::staging::Staging::new(&mut owner).map_err(code)?;
+    let staged = crate::report::report(run_dir, stage.path()).map_err(|e| (exit::FAILED, e))?;
+    stage.publish(&mut owner).map_err(code)?;
+    Ok(crate::written::Written { path: run_dir.join("report").join("report.md"), left_out: staged.left_out })
+}
+
+/// `sloshsph compare DIR… --out OUT`: OUT is owned as a run's directory is (empty, or with
+/// `--force` the files of the earlier comparison replaced); the files are staged, then moved in.
+/// Returns the path of compare.md in OUT and what the comparison left out.
+fn compare_in(
+    run_dirs: &[PathBuf],
+    out: &std::path::Path,
+    force: bool,
+) -> Result<crate::written::Written, (u8, String)> {
+    let code = |e: crate::exit::RunError| (e.exit_code(), e.to_string());
+    // The inputs first: a run that cannot be read is refused before OUT is touched.
+    for d in run_dirs {
+        crate::compare::RunSeries::load(d).map_err(|e| (exit::BAD_INPUT, e))?;
     }
-    res.map_err(|e| (exit::FAILED, e))
+    let mut owner = crate::run_dir::RunDir::create(out, force).map_err(code)?;
+    let stage = crate::staging::Staging::new(&mut owner).map_err(code)?;
+    let staged = crate::compare::compare(run_dirs, stage.path()).map_err(|e| (exit::BAD_INPUT, e))?;
+    stage.publish(&mut owner).map_err(code)?;
+    Ok(crate::written::Written { path: out.join("compare.md"), left_out: staged.left_out })
 }
 
 /// Runs the command line.
@@ -350,23 +363,23 @@ pub fn main() -> ExitCode {
         Command::Adapters => {
             let list = crate::cores::of_dim(2).adapters();
             if list.is_empty() {
-                println!("wgpu sees no adapter; the CPU backend (--backend cpu) still runs");
+                crate::say!("wgpu sees no adapter; the CPU backend (--backend cpu) still runs");
             }
             for a in list {
-                println!("{a}");
+                crate::say!("{a}");
             }
             ExitCode::SUCCESS
         }
         Command::Bench(args) => cmd_bench(args),
         Command::Study { study } => cmd_study(study),
-        Command::Compare { run_dirs, out } => {
+        Command::Compare { run_dirs, out, force } => {
             let out = out.unwrap_or_else(|| PathBuf::from("compare"));
-            match crate::compare::compare(&run_dirs, &out) {
+            match compare_in(&run_dirs, &out, force) {
                 Ok(w) => {
                     print_written(&w);
                     ExitCode::SUCCESS
                 }
-                Err(e) => fail(exit::BAD_INPUT, e),
+                Err((code, e)) => fail(code, e),
             }
         }
         Command::Report { run_dir } => match report_in(&run_dir) {
@@ -416,9 +429,9 @@ fn cmd_run(
             if report {
                 match report_in(&opts.out_dir) {
                     Ok(w) => {
-                        eprintln!("report: {}", w.path.display());
+                        crate::note!("report: {}", w.path.display());
                         for item in w.left_out.iter().filter(|_| !opts.quiet) {
-                            eprintln!("report: left out: {item}");
+                            crate::note!("report: left out: {item}");
                         }
                     }
                     Err((code, e)) => {
@@ -442,9 +455,13 @@ fn cmd_check(CheckArgs { case, set, gpu, adapter }: CheckArgs) -> ExitCode {
     };
     let gpu_adapter = (gpu || adapter.is_some()).then_some(adapter.as_deref());
     match crate::check::check(&loaded, gpu_adapter) {
-        Ok(text) => {
-            print!("{text}");
+        Ok((text, None)) => {
+            crate::console::out_text(&text);
             ExitCode::SUCCESS
+        }
+        Ok((text, Some(gpu))) => {
+            crate::console::out_text(&text);
+            fail(exit::BACKEND, crate::exit::RunError::Backend(format!("GPU: {gpu}")))
         }
         Err(e) => fail(exit::BAD_INPUT, e),
     }
@@ -476,7 +493,7 @@ fn cmd_bench(
     if factors.is_empty() || factors.contains(&0) || steps == 0 {
         return fail(exit::BAD_INPUT, "--factors must be positive integers and --steps at least 1");
     }
-    if out.exists() || out.with_extension("svg").exists() {
+    if [out.clone(), out.with_extension("svg")].iter().any(|p| std::fs::symlink_metadata(p).is_ok()) {
         return fail(
             exit::BAD_INPUT,
             format!(
@@ -484,6 +501,14 @@ fn cmd_bench(
                 out.display(),
                 out.with_extension("svg").display()
             ),
+        );
+    }
+    // --profile also writes FILE.passes.csv, a new file as well: refused before the bench runs.
+    let passes_csv = out.with_extension("passes.csv");
+    if profile && std::fs::symlink_metadata(&passes_csv).is_ok() {
+        return fail(
+            exit::BAD_INPUT,
+            format!("{} exists: bench does not overwrite; remove it or choose another --out", passes_csv.display()),
         );
     }
     let threads = match thread_count(threads) {
@@ -517,8 +542,8 @@ fn cmd_bench(
     };
     match pool.install(|| bench(&loaded, &opts)) {
         Ok(rows) => {
-            print!("{}", table(&rows));
-            println!("wrote {} and {}", opts.out.display(), opts.out.with_extension("svg").display());
+            crate::console::out_text(&table(&rows));
+            crate::say!("wrote {} and {}", opts.out.display(), opts.out.with_extension("svg").display());
             ExitCode::SUCCESS
         }
         Err(e) if e.contains("adapter") => {
@@ -538,6 +563,9 @@ fn cmd_study(study: Study) -> ExitCode {
     if factors.is_empty() || factors.contains(&0) {
         return fail(exit::BAD_INPUT, "--factors must be positive integers, e.g. 1,2,4");
     }
+    if let Some(k) = factors.iter().enumerate().find_map(|(i, k)| factors[..i].contains(k).then_some(k)) {
+        return fail(exit::BAD_INPUT, format!("--factors names {k} twice: each factor is one run, give each once"));
+    }
     // Input errors (a refined case that is not valid) before anything runs.
     for &k in &factors {
         if let Err(e) = crate::study::refine(&loaded.case, k) {
@@ -552,11 +580,23 @@ fn cmd_study(study: Study) -> ExitCode {
         Backend::Cpu => BackendChoice::Cpu,
     };
     let out = out.unwrap_or_else(|| PathBuf::from(format!("{}-spacing", loaded.case.output.directory)));
-    match crate::study::spacing(&loaded, &factors, &out, &backend, force, quiet) {
-        Ok(p) => {
-            println!("wrote {}", p.display());
+    let code = |e: crate::exit::RunError| fail(e.exit_code(), e);
+    let mut owner = match crate::run_dir::RunDir::create(&out, force) {
+        Ok(o) => o,
+        Err(e) => return code(e),
+    };
+    let stage = match crate::staging::Staging::new(&mut owner) {
+        Ok(s) => s,
+        Err(e) => return code(e),
+    };
+    if let Err(e) = crate::study::spacing(&loaded, &factors, &out, &backend, force, quiet, stage.path()) {
+        return fail(exit::FAILED, e);
+    }
+    match stage.publish(&mut owner) {
+        Ok(_) => {
+            crate::say!("wrote {}", out.join("spacing.md").display());
             ExitCode::SUCCESS
         }
-        Err(e) => fail(exit::FAILED, e),
+        Err(e) => code(e),
     }
 }

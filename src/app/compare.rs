@@ -42,10 +42,7 @@ pub struct PeriodPeaks {
 impl RunSeries {
     /// Reads RUN_DIR/summary.json and RUN_DIR/timeseries.csv.
     pub fn load(dir: &Path) -> Result<Self, String> {
-        let text = std::fs::read_to_string(dir.join("summary.json"))
-            .map_err(|e| format!("cannot read {}/summary.json: {e}", dir.display()))?;
-        let summary: serde_json::Value =
-            serde_json::from_str(&text).map_err(|e| format!("{}/summary.json: {e}", dir.display()))?;
+        let summary = crate::run_files::read_json(&dir.join("summary.json"))?;
         let case: Case = serde_json::from_value(summary["case"].clone())
             .map_err(|e| format!("{}/summary.json: case: {e}", dir.display()))?;
         let rows: Vec<TimeseriesRow> = crate::run_files::read_csv(&dir.join("timeseries.csv"))?;
@@ -165,12 +162,11 @@ pub fn time_end_reaching(case: &Case, t: f64) -> String {
     crate::plot::tick_label(end, 0.2)
 }
 
-/// Writes the comparison of `dirs` into `out`; returns the path of compare.md and what it left
-/// out (each with its reason).
+/// Writes the comparison of `dirs` into `out` (a staging directory, `crate::staging`); returns
+/// the path of compare.md there and what it left out (each with its reason).
 pub fn compare(dirs: &[PathBuf], out: &Path) -> Result<crate::written::Written, String> {
     let runs: Vec<RunSeries> = dirs.iter().map(|d| RunSeries::load(d)).collect::<Result<_, _>>()?;
     let first = runs.first().ok_or("compare needs at least one run directory")?;
-    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     // Linear theory dashed, drawn under the runs (solid), so that a run following it stays visible.
     let theory = |f: &dyn Fn(&LinearState) -> f64| {
         let points = first.rows.iter().map(|r| (r.t, f(&first.linear[r.step as usize]))).collect();

@@ -10,15 +10,22 @@
 //! prints their values, `written` is what a report hands back with what it left out), `theory`
 //! (Housner, linear potential flow, the cylinder, the two-mass model), `design` (design
 //! quantities); `sweep` (many runs), `study` (spacing), `bench`, `check`; `exit` (codes).
+//! The rules every command obeys (docs/reliability.md): `console` (printing that cannot fail),
+//! `exclusive` (no write through a link), `run_dir` and `staging` (who owns an output
+//! directory), `threads` (the `--threads` rule), `auto_note` (what `auto` says); the bounded
+//! reader is the case crate's `bounded`.
 
+pub mod auto_note;
 pub mod bench;
 pub mod check;
 pub mod checkpoint;
 pub mod checksum;
 pub mod cli;
 pub mod compare;
+pub mod console;
 pub mod cores;
 pub mod design;
+pub mod exclusive;
 pub mod exit;
 pub mod harmonics;
 pub mod measures;
@@ -31,9 +38,11 @@ pub mod resume;
 pub mod run;
 pub mod run_dir;
 pub mod run_files;
+pub mod staging;
 pub mod study;
 pub mod sweep;
 pub mod tempdir;
 pub mod theory;
+pub mod threads;
 pub mod vtk;
 pub mod written;

@@ -4,10 +4,12 @@
 //! (`resolved`), ground-motion records (`records`) and the excitation they and the sinusoids
 //! give (`excitation`). docs/case-format.md describes the file field by field.
 
+pub mod bounded;
 pub mod error;
 pub mod excitation;
 pub mod lines;
 pub mod load;
+pub mod numbers;
 pub mod overrides;
 pub mod records;
 pub mod resolved;

@@ -163,20 +163,17 @@ fn pressure_scale<'a>(snaps: impl Iterator<Item = &'a [SnapRow]>) -> ColourScale
     ColourScale { lo, hi, quantity: "pressure p (Pa)" }
 }
 
-/// Writes RUN_DIR/report/; returns the path of report.md and what it left out.
-pub fn report(run_dir: &Path) -> Result<Written, String> {
-    let summary: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(run_dir.join("summary.json"))
-            .map_err(|e| format!("cannot read {}/summary.json: {e}", run_dir.display()))?,
-    )
-    .map_err(|e| format!("{}/summary.json: {e}", run_dir.display()))?;
+/// Writes the report of RUN_DIR into `stage`/report/ (`crate::staging`, published into
+/// RUN_DIR by the caller); returns the path of report.md there and what it left out.
+pub fn report(run_dir: &Path, stage: &Path) -> Result<Written, String> {
+    let summary = crate::run_files::read_json(&run_dir.join("summary.json"))?;
     let case: Case = serde_json::from_value(summary["case"].clone()).map_err(|e| format!("summary.json: case: {e}"))?;
     let rows: Vec<TimeseriesRow> = read_csv(&run_dir.join("timeseries.csv"))?;
     if rows.is_empty() {
         return Err(format!("{}/timeseries.csv has no rows", run_dir.display()));
     }
-    let out = run_dir.join("report");
-    std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let out = stage.join("report");
+    std::fs::create_dir(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let resolved = Resolved::of(&case);
     let t_end = summary["t_end"].as_f64().unwrap_or_else(|| rows.last().map_or(0.0, |x| x.t));
     let mut r = Report { dir: run_dir, out, case, resolved, rows, md: String::new(), t_end, left_out: Vec::new() };

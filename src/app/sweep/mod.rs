@@ -73,9 +73,15 @@ pub fn run_one(dir: &Path, index: usize, threads: usize, backend: BackendChoice)
         ))
     })?;
     let run_dir = m.run_dir(dir, index);
+    // The point's own lock, held from before its state is read until its run ends: a second
+    // run-one of the point (another sweep) waits its turn as busy (exit 5) instead of reading a
+    // state that is about to change and starting the point over.
+    let point_lock = dir.join("runs").join(format!(".{}.lock", point.dir.trim_start_matches("runs/")));
+    let _held = crate::run_dir::lock_file(&point_lock, &run_dir)
+        .map_err(|e| (e.exit_code(), format!("point {index} is running in another process: {e}")))?;
     let state = manifest::state(&run_dir);
     let opts = RunOptions { out_dir: run_dir.clone(), force: true, quiet: false, threads, backend };
-    eprintln!("point {index} ({}): {} in {}", point.label, state.name(), run_dir.display());
+    crate::note!("point {index} ({}): {} in {}", point.label, state.name(), run_dir.display());
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.max(1))
         .build()
@@ -98,10 +104,13 @@ pub fn run_one(dir: &Path, index: usize, threads: usize, backend: BackendChoice)
         Ok(s) if s.status == "completed" => Ok(Outcome::Completed),
         Ok(s) if s.status == "interrupted" => Ok(Outcome::Interrupted),
         Ok(s) => {
-            eprintln!("point {index} failed: {}", s.message.unwrap_or_default());
+            crate::note!("point {index} failed: {}", s.message.unwrap_or_default());
             Ok(Outcome::Failed)
         }
         Err(e @ RunError::BadInput(_)) => Err(bad(e.to_string())),
+        // Another process runs this point (a second sweep, or a killed sweep's child that is
+        // still stopping): it is running, not failed.
+        Err(e @ RunError::Busy(_)) => Err((e.exit_code(), format!("point {index} is running in another process: {e}"))),
         Err(e) => Err((EXIT_FAILED, e.to_string())),
     }
 }
