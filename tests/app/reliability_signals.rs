@@ -47,17 +47,27 @@ fn the_first_interrupt_stops_a_large_cpu_run_within_a_few_steps() {
     assert!(out.join("checkpoint.bin").exists());
 }
 
+/// Each `kill` is a process of its own, so on a loaded machine the first interrupt's orderly stop
+/// (checkpoint, summary) can finish before the second arrives: then the second was not tested,
+/// and the run is tried again, up to three times.
 #[test]
 fn a_second_interrupt_exits_at_once_leaving_no_half_written_file() {
     let d = sloshsph::tempdir::tempdir().unwrap();
-    let out = d.path().join("big");
-    let mut child = start_large(&out);
-    signal(&child, "-INT");
-    signal(&child, "-INT");
-    assert_eq!(child.wait().unwrap().code(), Some(130));
-    // The run did not get to its summary; the checkpoint, if one was written, is whole.
-    assert!(!out.join("summary.json").exists(), "the run went on to its summary");
-    if out.join("checkpoint.bin").exists() {
-        sloshsph::checkpoint::read(&out.join("checkpoint.bin")).unwrap();
+    for attempt in 0..3 {
+        let out = d.path().join(format!("big{attempt}"));
+        let mut child = start_large(&out);
+        signal(&child, "-INT");
+        signal(&child, "-INT");
+        assert_eq!(child.wait().unwrap().code(), Some(130));
+        if out.join("summary.json").exists() {
+            eprintln!("attempt {attempt}: the orderly stop ended before the second interrupt arrived");
+            continue;
+        }
+        // The run did not get to its summary; the checkpoint, if one was written, is whole.
+        if out.join("checkpoint.bin").exists() {
+            sloshsph::checkpoint::read(&out.join("checkpoint.bin")).unwrap();
+        }
+        return;
     }
+    panic!("in three runs the second interrupt never arrived before the run's summary");
 }

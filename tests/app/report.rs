@@ -307,7 +307,10 @@ fn compare_overlays_both_schemes_against_linear_theory() {
     assert!(rows[0][1].contains("ono2007") && rows[1][1].contains("delta-sph"), "{md}");
     for r in &rows {
         let (sph, lin, ratio): (f64, f64, f64) = (r[4].parse().unwrap(), r[5].parse().unwrap(), r[6].parse().unwrap());
-        assert!((sph / lin - ratio).abs() < 2e-3, "{r:?}");
+        // The table prints the peaks to 0.1 mm and the ratio to 0.001: the ratio of the printed
+        // peaks can differ from the printed ratio by their rounding, no more.
+        let rounding = ratio * (0.5e-4 / sph + 0.5e-4 / lin) + 0.5e-3;
+        assert!((sph / lin - ratio).abs() <= rounding, "{r:?}");
     }
     // A missing run directory is refused (exit 2), naming it.
     let o =
