@@ -70,36 +70,71 @@ fn viscosity_pi(p: &SimParams, vdotx: f32, r2: f32, rho_i: f32, rho_j: f32) -> f
     if vdotx < 0.0 { -p.av_hc0 * vdotx / ((r2 + p.eta2) * (0.5 * (rho_i + rho_j))) } else { 0.0 }
 }
 
+/// What particle i or j brings to a pair: its position, velocity, density, whether it is fluid,
+/// p/ρ² and max(p/ρ², 0) (the wall pairs' push).
+#[derive(Clone, Copy)]
+struct Side {
+    x: Vector,
+    v: Vector,
+    rho: f32,
+    fluid: bool,
+    p: f32,
+    push: f32,
+}
+
+impl Side {
+    #[inline(always)]
+    fn of(x: &Inputs, i: usize) -> Self {
+        let p = x.p_rho2[i];
+        Side { x: x.pos[i], v: x.vpred[i], rho: x.rho[i], fluid: x.kind[i] == KIND_FLUID, p, push: p.max(0.0) }
+    }
+}
+
+/// A pair's momentum and continuity terms: c x_ij (subtracted from aᵢ) and m g vᵢⱼ·x_ij
+/// (added to dρᵢ/dt of fluid i), as the shader computes them.
+#[inline(always)]
+fn pair_terms(x: &Inputs, i: &Side, j: &Side, d: Vector, r2: f32, g: f32) -> (Vector, f32) {
+    let p = x.p;
+    let vdotx = dot(i.v - j.v, d);
+    let pi = viscosity_pi(p, vdotx, r2, i.rho, j.rho);
+    let (pp, pi) = if i.fluid && j.fluid { (i.p + j.p, pi) } else { (i.push + j.push, p.av_wall * pi) };
+    let c = p.mass * (pp + pi) * g;
+    (c * d, p.mass * g * vdotx)
+}
+
+/// A fluid pair's density diffusion (subtracted from dρᵢ/dt).
+#[inline(always)]
+fn diffusion(x: &Inputs, i: &Side, j: &Side, vol_j: f32, d: Vector, g: f32) -> f32 {
+    let p = x.p;
+    let rho_h = -(p.rho0 * p.inv_c0_sq) * dot(x.body, d);
+    p.delta_hc0 * (2.0 * (j.rho - i.rho - rho_h)) * g * vol_j
+}
+
+/// The end of a particle's sum: fluid gets the body force less the settling damping; a wall
+/// particle's dρ/dt is 0.
+#[inline(always)]
+fn finish(x: &Inputs, i: &Side, a: Vector, dr: f32) -> (Vector, f32) {
+    if i.fluid { ((a + x.body) - x.damping * i.v, dr) } else { (a, 0.0) }
+}
+
+/// The scalar twin: one particle's walk, pair by pair in the shader's order.
 #[inline(always)]
 fn particle(x: &Inputs, near: &mut impl Neighbours, i: usize) -> (Vector, f32) {
-    let p = x.p;
-    let (xi, vi, rho_i) = (x.pos[i], x.vpred[i], x.rho[i]);
-    let fluid_i = x.kind[i] == KIND_FLUID;
-    let p_i = x.p_rho2[i];
-    let p_i_push = p_i.max(0.0);
+    let me = Side::of(x, i);
     let (mut a, mut dr) = (Vector::ZERO, 0.0f32);
-    near.visit(i, xi, |q| {
-        let fluid_j = x.kind[q.j] == KIND_FLUID;
-        if !fluid_i && !fluid_j {
+    near.visit(i, me.x, |q| {
+        if !me.fluid && x.kind[q.j] != KIND_FLUID {
             return;
         }
-        let (d, g, rho_j, vj) = (q.d, q.g, x.rho[q.j], x.vpred[q.j]);
-        let vdotx = dot(vi - vj, d);
-        let pi = viscosity_pi(p, vdotx, q.r2, rho_i, rho_j);
-        let (pp, pi) = if fluid_i && fluid_j {
-            (p_i + x.p_rho2[q.j], pi)
-        } else {
-            (p_i_push + x.p_rho2[q.j].max(0.0), p.av_wall * pi)
-        };
-        let c = p.mass * (pp + pi) * g;
-        a -= c * d;
-        if fluid_i {
-            dr += p.mass * g * vdotx;
-            if fluid_j {
-                let rho_h = -(p.rho0 * p.inv_c0_sq) * dot(x.body, d);
-                dr -= p.delta_hc0 * (2.0 * (rho_j - rho_i - rho_h)) * g * x.vol[q.j];
+        let other = Side::of(x, q.j);
+        let (force, continuity) = pair_terms(x, &me, &other, q.d, q.r2, q.g);
+        a -= force;
+        if me.fluid {
+            dr += continuity;
+            if other.fluid {
+                dr -= diffusion(x, &me, &other, x.vol[q.j], q.d, q.g);
             }
         }
     });
-    if fluid_i { ((a + x.body) - x.damping * vi, dr) } else { (a, 0.0) }
+    finish(x, &me, a, dr)
 }
