@@ -272,3 +272,33 @@ fn batched_steps_equal_op_by_op_steps() {
     });
 }
 
+
+/// The CPU's lane-blocked δ-SPH force walk (listed mode, `delta_force/lanes.rs`) gives the bits
+/// of the scalar twin (twin mode), particle by particle: aᵢ and dρᵢ/dt of every step through the
+/// settling (damped) and the shaking, walls included. No GPU needed.
+#[test]
+fn delta_force_lanes_equal_the_scalar_twin() {
+    use lib::solver::Simulation;
+    let (text, steps) = if DIM == 2 {
+        (include_str!("../../cases/paper-tank-delta-sph.toml"), 300)
+    } else {
+        (include_str!("../../cases/paper-tank-3d.toml"), 200)
+    };
+    let o = ["particles.spacing=0.05".to_string(), "time.settling=0.1".to_string()];
+    let case = Case::from_text("case", text, &o).unwrap().case;
+    let sim = Simulation::cpu(&case);
+    let engine = sim.backend.as_any().and_then(|b| b.downcast_ref::<CpuEngine>()).expect("a CPU engine");
+    let (mut lanes, mut scalar) = (engine.clone(), engine.clone());
+    assert_eq!(lanes.mode, CpuMode::Listed);
+    scalar.mode = CpuMode::Twin;
+    for k in 0..steps {
+        let drive = sim.drive(sim.time_of(k));
+        lanes.compute(drive).unwrap();
+        scalar.compute(drive).unwrap();
+        for f in ["acc", "drho"] {
+            let (a, b) = (lanes.arrays.array(f).bytes(), scalar.arrays.array(f).bytes());
+            let first = a.iter().zip(b).position(|(x, y)| x != y);
+            assert!(a.len() == b.len() && first.is_none(), "{f}, step {k}: first differing byte {first:?}");
+        }
+    }
+}

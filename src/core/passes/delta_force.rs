@@ -26,6 +26,8 @@ use crate::shared::neighbours::{GridFeed, Neighbours, for_each_particle2};
 use crate::shared::params::{KIND_FLUID, SimParams};
 use crate::shared::wendland::Wendland;
 
+mod lanes;
+
 pub const PASS: PassDef = PassDef::of(&tables::DELTA_FORCE, &[entry("delta_force", Domain::Particles)], twin);
 
 #[derive(Clone, Copy)]
@@ -57,7 +59,12 @@ fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
         damping: a.step.damping,
     };
     let grid = GridFeed::<Wendland>::with_kernel(x.p, arr.get("cell_start"), x.pos);
-    for_each_particle2(&mut acc, &mut drho, grid, |i, near| particle(&x, near, i));
+    if a.lists.is_some() {
+        // The CPU's fast path (listed mode): the same bits, several particles at a time.
+        lanes::run(&x, grid, &mut acc, &mut drho);
+    } else {
+        for_each_particle2(&mut acc, &mut drho, grid, |i, near| particle(&x, near, i));
+    }
     let fault = faults::acceleration_fault(arr.get("id"), x.kind, &acc);
     a.arrays.put("acc", acc);
     a.arrays.put("drho", drho);
@@ -91,7 +98,8 @@ impl Side {
 }
 
 /// A pair's momentum and continuity terms: c x_ij (subtracted from aᵢ) and m g vᵢⱼ·x_ij
-/// (added to dρᵢ/dt of fluid i), as the shader computes them.
+/// (added to dρᵢ/dt of fluid i), as the shader computes them; the
+/// lanes (`delta_force/lanes.rs`) do the same operations in the same order.
 #[inline(always)]
 fn pair_terms(x: &Inputs, i: &Side, j: &Side, d: Vector, r2: f32, g: f32) -> (Vector, f32) {
     let p = x.p;
