@@ -19,8 +19,9 @@ use sloshsph_facade::StepProbes;
 pub enum CpuMode {
     /// Every pass walks the grid, as the shaders do.
     Twin,
-    /// `density` records neighbour lists that the later passes of the step replay; same bits,
-    /// faster (the default).
+    /// `density` records neighbour lists that the later passes of the step replay, and
+    /// `delta_force` walks several particles at once in SIMD lanes; same bits, faster (the
+    /// default).
     Listed,
 }
 

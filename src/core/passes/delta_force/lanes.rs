@@ -5,7 +5,7 @@
 //! does the scalar walk's operations on them, those of `pair_terms` written with the intrinsics
 //! in the same order (Rust contracts nothing into FMA). A pair the scalar walk skips leaves the
 //! lane's sums as they are (a blend: + 0.0 would turn a −0 sum into +0), so every particle gets
-//! the twin's bits (tests/core/determinism.rs). Other particles, and CPUs without AVX2, take the
+//! the twin's bits (tests/core/twin.rs). Other particles, and CPUs without AVX2, take the
 //! scalar walk.
 
 use super::{Inputs, particle};
