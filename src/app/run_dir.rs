@@ -172,13 +172,7 @@ impl RunDir {
             // The manifest's own temporary file, left by a run killed while it saved it.
             remove_temporary(dir, MANIFEST)?;
         }
-        let rd = RunDir {
-            path: dir.to_path_buf(),
-            manifest: Manifest { run_id: new_run_id(), files: BTreeSet::new() },
-            _lock: lock,
-        };
-        rd.save()?;
-        Ok(rd)
+        Self::start(dir, lock)
     }
 
     /// The subdirectory `sub` (e.g. `particles`, `report`), created when missing: a real
@@ -234,6 +228,11 @@ impl RunDir {
             drop(lock);
             return Self::open(dir);
         }
+        Self::start(dir, lock)
+    }
+
+    /// A new run in `dir`, holding its `lock`: a fresh run id, an empty manifest, saved.
+    fn start(dir: &Path, lock: File) -> Result<RunDir, RunError> {
         let rd = RunDir {
             path: dir.to_path_buf(),
             manifest: Manifest { run_id: new_run_id(), files: BTreeSet::new() },
