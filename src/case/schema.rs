@@ -285,6 +285,11 @@ impl Scheme {
         self.h_over_dx.unwrap_or(self.kind.default_h_over_dx())
     }
 
+    /// The wall layers the kernel's support 2h spans, ⌈2h/dx⌉: the fewest a tank may have.
+    pub fn support_layers(&self) -> u32 {
+        (2.0 * self.h_over_dx() - 1e-9).ceil() as u32
+    }
+
     /// α of the artificial viscosity: the case's, or the kind's default.
     pub fn alpha_pi(&self) -> f64 {
         self.alpha_pi.unwrap_or(self.kind.default_alpha_pi())
@@ -541,7 +546,7 @@ impl Excitation {
 impl Case {
     /// The wall layers: the case's, or as many as the support 2h spans, ⌈2h/dx⌉.
     pub fn wall_layers(&self) -> u32 {
-        self.tank.wall_layers.unwrap_or((2.0 * self.scheme.h_over_dx() - 1e-9).ceil() as u32)
+        self.tank.wall_layers.unwrap_or(self.scheme.support_layers())
     }
 
     /// Whether (x, z) lies strictly inside a 3-D tank's plan.

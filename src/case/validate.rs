@@ -235,7 +235,7 @@ impl Case {
                 ),
             );
         }
-        let layers_needed = (2.0 * h_over_dx - 1e-9).ceil() as u32;
+        let layers_needed = s.support_layers();
         let wall_layers = self.wall_layers();
         if wall_layers < layers_needed {
             return err(
