@@ -220,9 +220,19 @@ unit = "omega1"
 /// Every file of each run directory is byte-identical, summary.json apart from its wall time
 /// fields.
 fn same_runs(a: &Path, b: &Path) {
+    let entries = |d: &Path| {
+        let mut v: Vec<_> = std::fs::read_dir(d.join("runs")).unwrap().map(|e| e.unwrap().file_name()).collect();
+        v.sort();
+        v
+    };
+    // runs/ holds the run directories and each point's lock file (`.NNN-label.lock`,
+    // docs/reliability.md): both sweeps must have the same entries; the run directories are compared.
+    assert_eq!(entries(a), entries(b), "the two sweeps have other entries in runs/");
     let mut n = 0;
-    for run in std::fs::read_dir(a.join("runs")).unwrap() {
-        let name = run.unwrap().file_name();
+    for name in entries(a) {
+        if !a.join("runs").join(&name).is_dir() {
+            continue;
+        }
         let (ra, rb) = (a.join("runs").join(&name), b.join("runs").join(&name));
         let mut files = vec![];
         for f in std::fs::read_dir(&ra).unwrap() {
