@@ -5,7 +5,7 @@
 use crate::plot;
 use serde::Serialize;
 use sloshsph_case::{Case, LoadedCase, Resolved};
-use sloshsph_facade::{BATCH_STEPS, BackendChoice};
+use sloshsph_facade::{BATCH_STEPS, BackendChoice, ProbeSteps};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -76,6 +76,9 @@ fn run_one(case: &Case, which: BenchBackend, opts: &BenchOptions) -> Result<Benc
         }
     };
     let mut sim = crate::cores::of(case).open(case, &choice, None)?;
+    // The probes of the steps a run of this case reads, as `run` asks for them.
+    let every = Resolved::of(case).output_every;
+    sim.set_probe_steps(ProbeSteps { every, half: case.output.time_window as u64 });
     // Time the passes of the CPU backend too.
     sim.profile_on();
     let device = sim.describe();

@@ -7,7 +7,7 @@ use crate::exit::RunError;
 use crate::output::Pending;
 use crate::run_dir::RunDir;
 use sloshsph_case::{Case, LoadedCase};
-use sloshsph_facade::StateBytes;
+use sloshsph_facade::{ProbeSteps, StateBytes};
 use std::path::Path;
 
 /// A validated resume: the directory (locked), the case to continue and the checkpoint.
@@ -122,35 +122,46 @@ fn check_particles(name: &str, s: &StateBytes, case: &Case) -> Result<(), RunErr
     crate::cores::of(case).check_state(case, s).map_err(|e| bad(format!("{name}: {e}")))
 }
 
+/// The steps a time window of half-width `half` holds before step `step`: the last 2N + 1 whose
+/// probes are read, in order.
+fn window_steps(step: u64, half: u64, read: ProbeSteps) -> Vec<u64> {
+    let mut steps: Vec<u64> = (0..step).rev().filter(|&s| read.wants(s)).take((2 * half + 1) as usize).collect();
+    steps.reverse();
+    steps
+}
+
 /// The probe history: the time window's last steps before the checkpoint, one pressure per
 /// watched wall particle; the pending rows at output steps in order; the VTK index of snapshots.
 fn check_history(name: &str, h: &Header, case: &Case) -> Result<Vec<Pending>, RunError> {
     let err = |m: String| bad(format!("{name}: {m}"));
     let watched = crate::cores::of(case).layout(case).watched();
     let half = case.output.time_window as u64;
-    // The window holds the last 2N + 1 steps before the checkpoint (fewer near the start).
-    if h.window.len() as u64 != h.step.min(2 * half + 1) {
-        let expect = h.step.min(2 * half + 1);
+    let r = sloshsph_case::Resolved::of(case);
+    let every = r.output_every;
+    // The window holds the last 2N + 1 steps whose probes the run reads (fewer near the start);
+    // a checkpoint of an earlier version holds the last 2N + 1 steps.
+    let read = ProbeSteps { every, half };
+    let expect = [window_steps(h.step, half, read), window_steps(h.step, half, ProbeSteps::ALL)];
+    let steps: Vec<u64> = h.window.iter().map(|(s, _)| *s).collect();
+    if !expect.contains(&steps) {
         return Err(err(format!(
-            "{} time-window samples at step {}, the window holds {expect}",
+            "{} time-window samples at steps {:?} before step {}, the window holds steps {:?}",
             h.window.len(),
-            h.step
+            steps.iter().take(3).collect::<Vec<_>>(),
+            h.step,
+            expect[0].iter().take(3).collect::<Vec<_>>()
         )));
     }
     for (k, (step, v)) in h.window.iter().enumerate() {
-        let expect = h.step.checked_sub((h.window.len() - k) as u64);
-        if Some(*step) != expect || v.len() != watched || !v.iter().all(|x| x.is_finite()) {
+        if v.len() != watched || !v.iter().all(|x| x.is_finite()) {
             return Err(err(format!(
-                "time-window sample {k} (step {step}, {} values) does not fit step {} and {watched} wall probes",
+                "time-window sample {k} (step {step}, {} values) does not fit {watched} wall probes",
                 v.len(),
-                h.step
             )));
         }
     }
     let pending: Vec<Pending> =
         serde_json::from_value(h.pending.clone()).map_err(|e| err(format!("pending rows: {e}")))?;
-    let r = sloshsph_case::Resolved::of(case);
-    let every = r.output_every;
     let mut last = None;
     for p in &pending {
         let ok = p.step < h.step && p.step.is_multiple_of(every) && last.is_none_or(|l| p.step > l);

@@ -9,7 +9,9 @@ use crate::theory::{Housner, Side};
 use serde::Serialize;
 use sloshsph_case::LoadedCase;
 use sloshsph_facade::wall_loads::{self, BaseLoads, Component};
-use sloshsph_facade::{BATCH_STEPS, BackendChoice, Fault, Restore, Solver, StateBytes, StepError, StepProbes};
+use sloshsph_facade::{
+    BATCH_STEPS, BackendChoice, Fault, ProbeSteps, Restore, Solver, StateBytes, StepError, StepProbes,
+};
 use std::collections::VecDeque;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -176,6 +178,8 @@ struct Run<'a> {
     first_step: u64,
     /// Why `auto` took the backend it took.
     backend_note: Option<String>,
+    /// The steps whose probes the outputs read.
+    probe_steps: ProbeSteps,
 }
 
 impl<'a> Run<'a> {
@@ -189,6 +193,9 @@ impl<'a> Run<'a> {
         record_hash: Option<u64>,
     ) -> Self {
         let (case, r) = (&loaded.case, &loaded.resolved);
+        let mut sim = sim;
+        let probe_steps = ProbeSteps { every: r.output_every, half: history.window.half() };
+        sim.set_probe_steps(probe_steps);
         let housner = Housner::of(case);
         let layout = sim.layout();
         let resolved = ResolvedSummary {
@@ -224,6 +231,7 @@ impl<'a> Run<'a> {
             last_good: None,
             first_step: 0,
             backend_note: None,
+            probe_steps,
         }
     }
 
@@ -370,6 +378,10 @@ impl<'a> Run<'a> {
         let every = r.output_every;
         for (i, probes) in batch.iter().enumerate() {
             let step = n + i as u64;
+            // The steps between the output steps' windows have no probes (`ProbeSteps`).
+            if !self.probe_steps.wants(step) {
+                continue;
+            }
             self.history.window.push(step, probes);
             if step.is_multiple_of(every) {
                 self.history.pending.push_back(Pending {

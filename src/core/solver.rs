@@ -14,8 +14,8 @@ use crate::shared::params::{Drive, KIND_FLUID, KIND_WALL, ProbeLayout, SimParams
 use sloshsph_case::excitation::{Forcing, gravity};
 use sloshsph_case::{Case, Resolved, SchemeKind};
 use sloshsph_facade::{
-    BATCH_STEPS, BackendChoice, DEFAULT_WORKGROUP, Layout, PassCost, Restore, Snapshot, Solver, SolverCore, StateBytes,
-    StepError, StepProbes,
+    BATCH_STEPS, BackendChoice, DEFAULT_WORKGROUP, Layout, PassCost, ProbeSteps, Restore, Snapshot, Solver, SolverCore,
+    StateBytes, StepError, StepProbes,
 };
 
 /// A case on an engine.
@@ -32,6 +32,8 @@ pub struct Simulation {
     /// The shaking along x, the vertical (`excitation_y`) and the second horizontal
     /// (`excitation_z`) components.
     pub forcing: [Forcing; 3],
+    /// The steps whose probes are read (every step unless the run says otherwise).
+    pub probe_steps: ProbeSteps,
 }
 
 impl Simulation {
@@ -67,7 +69,17 @@ impl Simulation {
         let start = Start { scheme, params, state: &state, inputs: &inputs, steps };
         let (backend, backend_note) = open_engine(&start, choice)?;
         let layout = layout_of(&setup, &params);
-        Ok(Simulation { case: case.clone(), resolved: r, params, layout, backend, backend_note, step: steps, forcing })
+        Ok(Simulation {
+            case: case.clone(),
+            resolved: r,
+            params,
+            layout,
+            backend,
+            backend_note,
+            step: steps,
+            forcing,
+            probe_steps: ProbeSteps::ALL,
+        })
     }
 
     /// Time of step k.
@@ -82,7 +94,8 @@ impl Simulation {
         let by = -gravity(&self.case, t) + y.a_x(t);
         let body = vector3(x.a_x(t) as f32, by as f32, z.a_x(t) as f32);
         let settling = t < self.case.time.settling;
-        Drive { body, damping: if settling { self.case.time.settling_damping as f32 } else { 0.0 } }
+        let damping = if settling { self.case.time.settling_damping as f32 } else { 0.0 };
+        Drive { body, damping, skip_probes: false }
     }
 }
 
@@ -113,7 +126,11 @@ impl Solver for Simulation {
 
     /// Computes the next `n` steps (each advanced from the one before), appending their probes.
     fn compute_batch(&mut self, n: usize, out: &mut Vec<StepProbes>) -> Result<(), StepError> {
-        let drives: Vec<Drive> = (0..n as u64).map(|k| self.drive(self.time_of(self.step + k))).collect();
+        let drive = |k: u64| {
+            let step = self.step + k;
+            Drive { skip_probes: !self.probe_steps.wants(step), ..self.drive(self.time_of(step)) }
+        };
+        let drives: Vec<Drive> = (0..n as u64).map(drive).collect();
         match self.backend.compute_steps(&drives, out) {
             Ok(()) => {
                 self.step += n as u64;
@@ -130,6 +147,10 @@ impl Solver for Simulation {
                 })
             }
         }
+    }
+
+    fn set_probe_steps(&mut self, steps: ProbeSteps) {
+        self.probe_steps = steps;
     }
 
     fn snapshot(&mut self) -> Result<Snapshot, String> {

@@ -117,6 +117,28 @@ pub struct Restore<'a> {
     pub step: u64,
 }
 
+/// The steps whose probes a run reads: the output steps (multiples of `every`) and the `half`
+/// steps on each side of them that their time windows average. The CPU backend computes the
+/// probes of these steps only (the probes are about a tenth of a small tank's step); the other
+/// steps' probes are left empty. The GPU computes every step's (one dispatch list per batch).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ProbeSteps {
+    pub every: u64,
+    pub half: u64,
+}
+
+impl ProbeSteps {
+    /// Every step (tests, benches and diagnostics read them all).
+    pub const ALL: ProbeSteps = ProbeSteps { every: 1, half: 0 };
+
+    /// Whether step `step`'s probes are read.
+    pub fn wants(&self, step: u64) -> bool {
+        let every = self.every.max(1);
+        let r = step % every;
+        r <= self.half || every - r <= self.half
+    }
+}
+
 /// A case running on a backend, stepped in batches.
 pub trait Solver {
     /// One line saying what runs: the backend and its device or threads.
@@ -139,6 +161,9 @@ pub trait Solver {
     /// Computes the next `n` steps, appending their probes; on failure `out` holds the steps
     /// before the one that failed, and `step()` is that step.
     fn compute_batch(&mut self, n: usize, out: &mut Vec<StepProbes>) -> Result<(), StepError>;
+
+    /// The steps whose probes are read from now on (`ProbeSteps::ALL` until set).
+    fn set_probe_steps(&mut self, steps: ProbeSteps);
 
     /// The state of the last computed step, by id.
     fn snapshot(&mut self) -> Result<Snapshot, String>;

@@ -154,7 +154,9 @@ impl CpuEngine {
         self.lists.fresh = false;
         self.run(rec.compute(), drive, probes, seen)?;
         self.pending = true;
-        self.run(rec.probe, drive, probes, seen)?;
+        if !drive.skip_probes {
+            self.run(rec.probe, drive, probes, seen)?;
+        }
         if let Some(t) = self.timers.as_mut() {
             t.steps += 1;
         }

@@ -128,16 +128,18 @@ pub struct StepUniform {
     pub pad2: u32,
 }
 
-/// What the host gives each step: the body force of the tank frame and the settling damping.
+/// What the host gives each step: the body force of the tank frame, the settling damping, and
+/// whether nobody reads the step's probes (the CPU then skips them; `ProbeSteps`).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Drive {
     pub body: crate::shared::dim::Vector,
     pub damping: f32,
+    pub skip_probes: bool,
 }
 
 impl From<crate::shared::dim::Vector> for Drive {
     fn from(body: crate::shared::dim::Vector) -> Self {
-        Drive { body, damping: 0.0 }
+        Drive { body, damping: 0.0, skip_probes: false }
     }
 }
 
