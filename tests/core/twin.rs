@@ -113,7 +113,7 @@ fn random_particles(n: usize, seed: u64, scheme: Scheme, reach: u32) -> Particle
 
 /// A step's drive: the body force and, on odd steps, a settling damping (exercises δ-SPH's).
 fn drive(b: [f32; 2], k: usize) -> Drive {
-    Drive { body: vector3(b[0], b[1], 0.5 * b[0] - 0.1), damping: if k % 2 == 1 { 5.0 } else { 0.0 } }
+    Drive { body: vector3(b[0], b[1], 0.5 * b[0] - 0.1), damping: if k % 2 == 1 { 5.0 } else { 0.0 }, skip_probes: false }
 }
 
 fn bits<T: bytemuck::Pod>(v: &[T]) -> Vec<u32> {
@@ -273,11 +273,12 @@ fn batched_steps_equal_op_by_op_steps() {
 }
 
 
-/// The CPU's lane-blocked δ-SPH force walk (listed mode, `delta_force/lanes.rs`) gives the bits
-/// of the scalar twin (twin mode), particle by particle: aᵢ and dρᵢ/dt of every step through the
-/// settling (damped) and the shaking, walls included. No GPU needed.
+/// The CPU's lane-blocked δ-SPH walks (listed mode, `delta_force/lanes.rs` and
+/// `wall_pressure/lanes.rs`) give the bits of the scalar twins (twin mode), particle by particle:
+/// the pressures, the walls' densities, aᵢ and dρᵢ/dt of every step through the settling
+/// (damped) and the shaking. No GPU needed.
 #[test]
-fn delta_force_lanes_equal_the_scalar_twin() {
+fn cpu_lanes_equal_the_scalar_twins() {
     use lib::solver::Simulation;
     let (text, steps) = if DIM == 2 {
         (include_str!("../../cases/paper-tank-delta-sph.toml"), 300)
@@ -295,7 +296,7 @@ fn delta_force_lanes_equal_the_scalar_twin() {
         let drive = sim.drive(sim.time_of(k));
         lanes.compute(drive).unwrap();
         scalar.compute(drive).unwrap();
-        for f in ["acc", "drho"] {
+        for f in ["press", "rho", "acc", "drho"] {
             let (a, b) = (lanes.arrays.array(f).bytes(), scalar.arrays.array(f).bytes());
             let first = a.iter().zip(b).position(|(x, y)| x != y);
             assert!(a.len() == b.len() && first.is_none(), "{f}, step {k}: first differing byte {first:?}");

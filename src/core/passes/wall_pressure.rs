@@ -15,12 +15,41 @@ use crate::shaders::tables;
 use crate::shared::adami::extrapolated_pressure;
 use crate::shared::dim::Vector;
 use crate::shared::faults::{self, Fault};
-use crate::shared::neighbours::{GridFeed, for_each_particle};
-use crate::shared::params::KIND_FLUID;
+use crate::shared::neighbours::{GridFeed, Neighbours, for_each_particle};
+use crate::shared::params::{KIND_FLUID, SimParams};
 use crate::shared::wendland::Wendland;
 use rayon::prelude::*;
 
 pub const PASS: PassDef = PassDef::of(&tables::WALL_PRESSURE, &[entry("wall_pressure", Domain::Particles)], twin);
+
+mod lanes;
+
+/// What the pressure of a particle reads.
+#[derive(Clone, Copy)]
+struct Inputs<'a> {
+    p: &'a SimParams,
+    pos: &'a [Vector],
+    kind: &'a [u32],
+    rho: &'a [f32],
+    body: Vector,
+}
+
+/// The pressure of particle i: the fluid's equation of state, a wall's extrapolation.
+#[inline(always)]
+fn pressure(x: &Inputs, near: &mut impl Neighbours, i: usize) -> f32 {
+    let p = x.p;
+    if x.kind[i] == KIND_FLUID {
+        fluid_pressure(p, x.rho[i])
+    } else {
+        extrapolated_pressure(p, near, x.kind, x.rho, x.pos[i], x.body).max(0.0)
+    }
+}
+
+/// The linear equation of state.
+#[inline(always)]
+fn fluid_pressure(p: &SimParams, rho: f32) -> f32 {
+    p.c0_sq * (rho - p.rho0)
+}
 
 fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
     let mut press = a.arrays.take::<f32>("press");
@@ -31,13 +60,13 @@ fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
     let body = a.step.body();
     let p = a.params;
     let grid = GridFeed::<Wendland>::with_kernel(p, arr.get("cell_start"), pos);
-    for_each_particle(&mut press, grid, |i, near| {
-        if kind[i] == KIND_FLUID {
-            p.c0_sq * (rho[i] - p.rho0)
-        } else {
-            extrapolated_pressure(p, near, kind, &rho, pos[i], body).max(0.0)
-        }
-    });
+    let x = Inputs { p, pos, kind, rho: &rho, body };
+    if a.lists.is_some() {
+        // The CPU's fast path (listed mode): the same bits, several wall particles at a time.
+        lanes::run(&x, grid, &mut press);
+    } else {
+        for_each_particle(&mut press, grid, |i, near| pressure(&x, near, i));
+    }
     // Then, per particle as the shader ends: the wall's density, p/ρ² and m/ρ.
     let outs = rho.par_iter_mut().zip(p_rho2.par_iter_mut()).zip(vol.par_iter_mut());
     outs.zip(press.par_iter().zip(kind)).for_each(|(((r, q), v), (&pr, &k))| {

@@ -1,8 +1,6 @@
 //! The CPU's fast path of `delta_force`: 8 particles of one row of grid cells walk the
-//! neighbour rows together, one particle per AVX2 lane. Particles are in cell order, so 8
-//! consecutive ones in at most two neighbouring cells of a row walk the same rows; each lane
-//! takes, in walk order, the pairs its own walk has (its cells of each row: an index range) and
-//! does the scalar walk's operations on them, those of `pair_terms` written with the intrinsics
+//! neighbour rows together, one particle per AVX2 lane (`passes/lanes.rs`); each lane takes, in
+//! walk order, the pairs its own walk has and does the scalar walk's operations on them, those of `pair_terms` written with the intrinsics
 //! in the same order (Rust contracts nothing into FMA). A pair the scalar walk skips leaves the
 //! lane's sums as they are (a blend: + 0.0 would turn a −0 sum into +0), so every particle gets
 //! the twin's bits (tests/core/twin.rs). Other particles, and CPUs without AVX2, take the
@@ -38,16 +36,13 @@ fn chunk(x: &Inputs, mut grid: GridFeed<Wendland>, i0: usize, acc: &mut [Vector]
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use super::super::{Inputs, Side, finish, particle};
-    use crate::shared::cells::cell_coords;
+    use crate::passes::lanes::{F, L, RowPart, dot, lt, row_block, splat, walk_block};
     use crate::shared::dim::{DIM, Vector, components};
     use crate::shared::neighbours::GridFeed;
     use crate::shared::params::KIND_FLUID;
     use crate::shared::wendland::Wendland;
     use bytemuck::cast;
     use std::arch::x86_64::*;
-
-    const L: usize = 8;
-    type F = __m256;
 
     /// Particles i0.. of a chunk: 8 at a time where 8 consecutive ones lie in one or two
     /// neighbouring cells of a row, otherwise one by one with the scalar walk.
@@ -56,7 +51,7 @@ mod avx2 {
         let mut k = 0;
         while k < acc.len() {
             if k + L <= acc.len()
-                && let Some(cells) = row_block(x, i0 + k)
+                && let Some(cells) = row_block(x.p, x.pos, grid.cell_start, i0 + k)
             {
                 let out = block(x, &grid, i0 + k, cells);
                 for (l, (a, d)) in out.into_iter().enumerate() {
@@ -68,23 +63,6 @@ mod avx2 {
                 k += 1;
             }
         }
-    }
-
-    /// The cells of particles i.. i+8 if they share a row (y, z), in x order over at most two
-    /// neighbouring cells: then each lane walks the block's rows, in each row one index range
-    /// within the block's.
-    #[inline]
-    fn row_block(x: &Inputs, i: usize) -> Option<[[u32; 3]; L]> {
-        let first = cell_coords(x.p, x.pos[i])?;
-        let mut cells = [first; L];
-        for l in 1..L {
-            let c = cell_coords(x.p, x.pos[i + l])?;
-            if c[1..] != first[1..] || c[0] < cells[l - 1][0] || c[0] > first[0] + 1 {
-                return None;
-            }
-            cells[l] = c;
-        }
-        Some(cells)
     }
 
     /// The lanes' particles i0..i0+8 (one register per field) and their sums.
@@ -104,19 +82,20 @@ mod avx2 {
     #[inline]
     fn lanes_of(x: &Inputs, i0: usize) -> (Lanes, [Side; L]) {
         let s: [Side; L] = std::array::from_fn(|l| Side::of(x, i0 + l));
-        let f = |f: &dyn Fn(&Side) -> f32| -> F { cast(s.map(|s| f(&s))) };
-        let comp = |v: &dyn Fn(&Side) -> Vector| -> [F; DIM] {
-            std::array::from_fn(|c| cast(s.map(|s| components(v(&s))[c])))
+        // Plain copies of the particles' fields, lane by lane (no arithmetic: the same bits).
+        let load = |a: &[f32]| -> F { cast::<[f32; L], F>(a[i0..i0 + L].try_into().expect("8 particles")) };
+        let comp = |a: &[Vector]| -> [F; DIM] {
+            std::array::from_fn(|c| cast::<[f32; L], F>(std::array::from_fn(|l| components(a[i0 + l])[c])))
         };
-        let fluid = f(&|s| if s.fluid { f32::from_bits(!0) } else { 0.0 });
+        let fluid: F = cast(s.map(|s| if s.fluid { f32::from_bits(!0) } else { 0.0 }));
         let lanes = Lanes {
-            x: comp(&|s| s.x),
-            v: comp(&|s| s.v),
-            rho: f(&|s| s.rho),
+            x: comp(x.pos),
+            v: comp(x.vpred),
+            rho: load(x.rho),
             fluid,
             any_fluid: s.iter().any(|s| s.fluid),
-            p: f(&|s| s.p),
-            push: f(&|s| s.push),
+            p: load(x.p_rho2),
+            push: cast(s.map(|s| s.push)),
             a: [_mm256_setzero_ps(); DIM],
             dr: _mm256_setzero_ps(),
         };
@@ -127,30 +106,14 @@ mod avx2 {
     #[target_feature(enable = "avx2")]
     #[inline]
     fn block(x: &Inputs, grid: &GridFeed<Wendland>, i0: usize, cells: [[u32; 3]; L]) -> [(Vector, f32); L] {
-        let p = x.p;
         let (mut ln, sides) = lanes_of(x, i0);
         let k = Consts::of(x, &grid.kernel);
-        let r = p.walk_reach;
-        let x_lo = cells.map(|c| c[0].saturating_sub(r) as usize);
-        let x_hi = cells.map(|c| (c[0] + r).min(p.grid_nx - 1) as usize + 1);
-        let [_, cy, cz] = cells[0];
-        let cs = grid.cell_start;
-        for plane in cz.saturating_sub(r)..=(cz + r).min(p.grid_nz - 1) {
-            for row in cy.saturating_sub(r)..=(cy + r).min(p.grid_ny - 1) {
-                let base = ((plane * p.grid_ny + row) * p.grid_nx) as usize;
-                // Lane l's part of the row: particles lo[l]..hi[l].
-                let lo: __m256i = cast(x_lo.map(|c| cs[base + c]));
-                let hi: __m256i = cast(x_hi.map(|c| cs[base + c]));
-                for j in cs[base + x_lo[0]]..cs[base + x_hi[L - 1]] {
-                    if ln.any_fluid || x.kind[j as usize] == KIND_FLUID {
-                        let other = Side::of(x, j as usize);
-                        let jv = _mm256_set1_epi32(j as i32);
-                        let in_row = _mm256_andnot_si256(_mm256_cmpgt_epi32(lo, jv), _mm256_cmpgt_epi32(hi, jv));
-                        pair(x, &k, &mut ln, _mm256_castsi256_ps(in_row), j as usize, &other);
-                    }
-                }
+        walk_block(x.p, grid.cell_start, cells, |j, part| {
+            if ln.any_fluid || x.kind[j] == KIND_FLUID {
+                let other = Side::of(x, j);
+                pair(x, &k, &mut ln, part, j, &other);
             }
-        }
+        });
         let a: [[f32; L]; DIM] = ln.a.map(cast);
         let dr: [f32; L] = cast(ln.dr);
         std::array::from_fn(|l| finish(x, &sides[l], Vector::from_array(std::array::from_fn(|c| a[c][l])), dr[l]))
@@ -190,29 +153,6 @@ mod avx2 {
         }
     }
 
-    #[target_feature(enable = "avx2")]
-    #[inline]
-    fn splat(v: f32) -> F {
-        _mm256_set1_ps(v)
-    }
-
-    /// a·b summed x, y (then z), as `dim::dot`.
-    #[target_feature(enable = "avx2")]
-    #[inline]
-    fn dot(a: &[F; DIM], b: &[F; DIM]) -> F {
-        let mut s = _mm256_mul_ps(a[0], b[0]);
-        for c in 1..DIM {
-            s = _mm256_add_ps(s, _mm256_mul_ps(a[c], b[c]));
-        }
-        s
-    }
-
-    #[target_feature(enable = "avx2")]
-    #[inline]
-    fn lt(a: F, b: F) -> F {
-        _mm256_cmp_ps::<_CMP_LT_OQ>(a, b)
-    }
-
     /// `Wendland::grad_w_over_r`, lane by lane.
     #[target_feature(enable = "avx2")]
     #[inline]
@@ -237,11 +177,11 @@ mod avx2 {
     /// keep their sums.
     #[target_feature(enable = "avx2")]
     #[inline]
-    fn pair(x: &Inputs, k: &Consts, ln: &mut Lanes, in_row: F, j: usize, o: &Side) {
+    fn pair(x: &Inputs, k: &Consts, ln: &mut Lanes, part: &RowPart, j: usize, o: &Side) {
         let d: [F; DIM] = std::array::from_fn(|c| _mm256_sub_ps(ln.x[c], splat(components(o.x)[c])));
         let r2 = dot(&d, &d);
         let not_two_walls = if o.fluid { _mm256_castsi256_ps(_mm256_set1_epi32(-1)) } else { ln.fluid };
-        let on = _mm256_and_ps(_mm256_and_ps(in_row, lt(r2, k.support2)), not_two_walls);
+        let on = _mm256_and_ps(_mm256_and_ps(part.has(j as u32), lt(r2, k.support2)), not_two_walls);
         if _mm256_movemask_ps(on) == 0 {
             return;
         }

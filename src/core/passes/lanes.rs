@@ -1,0 +1,102 @@
+//! What the CPU's AVX2 fast paths of the neighbour passes (`delta_force/lanes.rs`,
+//! `wall_pressure/lanes.rs`) share: 8 particles of one row of grid cells in 8 f32 lanes, and the
+//! walk of their neighbour rows. Particles are in cell order, so 8 consecutive ones in at most
+//! two neighbouring cells of a row walk the same rows; in each row a lane's own walk is an index
+//! range within the block's, and a candidate j of the block's range is the lane's when it lies in
+//! that range. Each lane so sees the pairs of its scalar walk in walk order, and the sums keep
+//! their bits.
+
+use crate::shared::cells::{cell_coords, cell_index};
+use crate::shared::dim::{DIM, Vector};
+use crate::shared::params::SimParams;
+use bytemuck::cast;
+use std::arch::x86_64::*;
+
+/// Particles per block: one per lane.
+pub const L: usize = 8;
+/// One f32 per lane.
+pub type F = __m256;
+
+#[target_feature(enable = "avx2")]
+#[inline]
+pub fn splat(v: f32) -> F {
+    _mm256_set1_ps(v)
+}
+
+/// a < b lane by lane (all bits set where true).
+#[target_feature(enable = "avx2")]
+#[inline]
+pub fn lt(a: F, b: F) -> F {
+    _mm256_cmp_ps::<_CMP_LT_OQ>(a, b)
+}
+
+/// a·b summed x, y (then z), as `dim::dot`.
+#[target_feature(enable = "avx2")]
+#[inline]
+pub fn dot(a: &[F; DIM], b: &[F; DIM]) -> F {
+    let mut s = _mm256_mul_ps(a[0], b[0]);
+    for c in 1..DIM {
+        s = _mm256_add_ps(s, _mm256_mul_ps(a[c], b[c]));
+    }
+    s
+}
+
+/// The cells of particles i.. i+8 if they share a row (y, z), in x order over at most two
+/// neighbouring cells: then each lane walks the block's rows, in each row one index range
+/// within the block's. The particles are in cell order, so the first and the last particle's
+/// cells bound the others', and the next cell starts at its `cell_start`.
+#[inline]
+pub fn row_block(p: &SimParams, pos: &[Vector], cell_start: &[u32], i: usize) -> Option<[[u32; 3]; L]> {
+    let first = cell_coords(p, pos[i])?;
+    let last = cell_coords(p, pos[i + L - 1])?;
+    if last[1..] != first[1..] || last[0] < first[0] || last[0] > first[0] + 1 {
+        return None;
+    }
+    let mut cells = [first; L];
+    if last[0] > first[0] {
+        let next = cell_start[cell_index(p, first) as usize + 1] as usize;
+        for (l, c) in cells.iter_mut().enumerate() {
+            if i + l >= next {
+                c[0] = first[0] + 1;
+            }
+        }
+    }
+    Some(cells)
+}
+
+/// Lane l's part of one row of the walk: particles lo[l]..hi[l].
+pub struct RowPart {
+    lo: __m256i,
+    hi: __m256i,
+}
+
+impl RowPart {
+    /// The lanes whose part of the row holds particle j.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    pub fn has(&self, j: u32) -> F {
+        let jv = _mm256_set1_epi32(j as i32);
+        _mm256_castsi256_ps(_mm256_andnot_si256(_mm256_cmpgt_epi32(self.lo, jv), _mm256_cmpgt_epi32(self.hi, jv)))
+    }
+}
+
+/// The walk of a block of 8 particles in `cells` (in x order): `f(j, part)` for every candidate
+/// j of the block's rows, row by row (plane by plane in z) and in index order within a row.
+#[target_feature(enable = "avx2")]
+#[inline]
+pub fn walk_block(p: &SimParams, cell_start: &[u32], cells: [[u32; 3]; L], mut f: impl FnMut(usize, &RowPart)) {
+    let r = p.walk_reach;
+    let x_lo = cells.map(|c| c[0].saturating_sub(r) as usize);
+    let x_hi = cells.map(|c| (c[0] + r).min(p.grid_nx - 1) as usize + 1);
+    let [_, cy, cz] = cells[0];
+    let cs = cell_start;
+    for plane in cz.saturating_sub(r)..=(cz + r).min(p.grid_nz - 1) {
+        for row in cy.saturating_sub(r)..=(cy + r).min(p.grid_ny - 1) {
+            let base = ((plane * p.grid_ny + row) * p.grid_nx) as usize;
+            let part = RowPart { lo: cast(x_lo.map(|c| cs[base + c])), hi: cast(x_hi.map(|c| cs[base + c])) };
+            for j in cs[base + x_lo[0]]..cs[base + x_hi[L - 1]] {
+                f(j as usize, &part);
+            }
+        }
+    }
+}
