@@ -24,7 +24,7 @@ pub mod grid_count;
 pub mod grid_scan;
 pub mod grid_scatter;
 #[cfg(target_arch = "x86_64")]
-pub mod lanes;
+pub(crate) mod lanes;
 pub mod leapfrog;
 pub mod nearest_pressure;
 pub mod surface_eos_strain;
