@@ -77,8 +77,7 @@ fn run_one(case: &Case, which: BenchBackend, opts: &BenchOptions) -> Result<Benc
     };
     let mut sim = crate::cores::of(case).open(case, &choice, None)?;
     // The probes of the steps a run of this case reads, as `run` asks for them.
-    let every = Resolved::of(case).output_every;
-    sim.set_probe_steps(ProbeSteps { every, half: case.output.time_window as u64 });
+    sim.set_probe_steps(ProbeSteps::of_run(case));
     // Time the passes of the CPU backend too.
     sim.profile_on();
     let device = sim.describe();

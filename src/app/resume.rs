@@ -140,8 +140,7 @@ fn check_history(name: &str, h: &Header, case: &Case) -> Result<Vec<Pending>, Ru
     let every = r.output_every;
     // The window holds the last 2N + 1 steps whose probes the run reads (fewer near the start);
     // a checkpoint of an earlier version holds the last 2N + 1 steps.
-    let read = ProbeSteps { every, half };
-    let expect = [window_steps(h.step, half, read), window_steps(h.step, half, ProbeSteps::ALL)];
+    let expect = [window_steps(h.step, half, ProbeSteps::of_run(case)), window_steps(h.step, half, ProbeSteps::ALL)];
     let steps: Vec<u64> = h.window.iter().map(|(s, _)| *s).collect();
     if !expect.contains(&steps) {
         return Err(err(format!(

@@ -194,7 +194,7 @@ impl<'a> Run<'a> {
     ) -> Self {
         let (case, r) = (&loaded.case, &loaded.resolved);
         let mut sim = sim;
-        let probe_steps = ProbeSteps { every: r.output_every, half: history.window.half() };
+        let probe_steps = ProbeSteps::of_run(case);
         sim.set_probe_steps(probe_steps);
         let housner = Housner::of(case);
         let layout = sim.layout();

@@ -128,8 +128,13 @@ pub struct ProbeSteps {
 }
 
 impl ProbeSteps {
-    /// Every step (tests, benches and diagnostics read them all).
+    /// Every step (tests and diagnostics read them all).
     pub const ALL: ProbeSteps = ProbeSteps { every: 1, half: 0 };
+
+    /// The steps a run of `case` reads: every `output.timeseries_interval`, ± `output.time_window`.
+    pub fn of_run(case: &Case) -> Self {
+        ProbeSteps { every: sloshsph_case::Resolved::of(case).output_every, half: case.output.time_window as u64 }
+    }
 
     /// Whether step `step`'s probes are read.
     pub fn wants(&self, step: u64) -> bool {
