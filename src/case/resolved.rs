@@ -99,7 +99,7 @@ pub(crate) fn acoustic_speed(c: &Case) -> f64 {
 
 /// Smoothing length h = h_over_dx · dx.
 pub(crate) fn h(c: &Case) -> f64 {
-    c.scheme.h_over_dx() * c.particles.spacing
+    c.h_over_dx() * c.particles.spacing
 }
 
 /// The resolved time step. `"cfl"`: the acoustic limit cfl · h / c₀; for δ-SPH also the

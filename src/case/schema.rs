@@ -185,17 +185,22 @@ pub enum SchemeKind {
     DeltaSph,
 }
 
-/// δ-SPH's default h/dx: with h = 2 dx the free sloshing of the paper's tank decays at about a
-/// third of the rate it does with 1.5 dx (docs/validation.md, "Dissipation").
-pub const DELTA_SPH_H_OVER_DX: f64 = 2.0;
+/// δ-SPH's default h/dx in 2-D: with h = 2.5 dx the free sloshing of the paper's tank decays at
+/// ζ = 0.14 % (0.24 % with 2 dx, 1.1 % with 1.5 dx) and the contact-line spikes at dx/4 are gone
+/// (docs/validation.md, "The smoothing length, δ-SPH").
+pub const DELTA_SPH_H_OVER_DX_2D: f64 = 2.5;
+/// δ-SPH's default h/dx in 3-D: 2 dx, where 2.5 dx would cost about twice as much a step (the
+/// neighbours grow with (h/dx)³).
+pub const DELTA_SPH_H_OVER_DX_3D: f64 = 2.0;
 
 impl SchemeKind {
-    /// h/dx when the case does not set it: the paper's 1.3; for δ-SPH the value of the study in
-    /// docs/validation.md.
-    pub fn default_h_over_dx(self) -> f64 {
+    /// h/dx when the case does not set it, in `dim` dimensions: the paper's 1.3; for δ-SPH the
+    /// values of the study in docs/validation.md.
+    pub fn default_h_over_dx(self, dim: usize) -> f64 {
         match self {
             SchemeKind::Ono2007 => 1.3,
-            SchemeKind::DeltaSph => DELTA_SPH_H_OVER_DX,
+            SchemeKind::DeltaSph if dim == 2 => DELTA_SPH_H_OVER_DX_2D,
+            SchemeKind::DeltaSph => DELTA_SPH_H_OVER_DX_3D,
         }
     }
 
@@ -280,16 +285,6 @@ fn d_delta() -> f64 {
 }
 
 impl Scheme {
-    /// h/dx: the case's, or the kind's default.
-    pub fn h_over_dx(&self) -> f64 {
-        self.h_over_dx.unwrap_or(self.kind.default_h_over_dx())
-    }
-
-    /// The wall layers the kernel's support 2h spans, ⌈2h/dx⌉: the fewest a tank may have.
-    pub fn support_layers(&self) -> u32 {
-        (2.0 * self.h_over_dx() - 1e-9).ceil() as u32
-    }
-
     /// α of the artificial viscosity: the case's, or the kind's default.
     pub fn alpha_pi(&self) -> f64 {
         self.alpha_pi.unwrap_or(self.kind.default_alpha_pi())
@@ -546,7 +541,18 @@ impl Excitation {
 impl Case {
     /// The wall layers: the case's, or as many as the support 2h spans, ⌈2h/dx⌉.
     pub fn wall_layers(&self) -> u32 {
-        self.tank.wall_layers.unwrap_or(self.scheme.support_layers())
+        self.tank.wall_layers.unwrap_or(self.support_layers())
+    }
+
+    /// h/dx: the case's, or its scheme kind's default for the tank's dimensions.
+    pub fn h_over_dx(&self) -> f64 {
+        let s = &self.scheme;
+        s.h_over_dx.unwrap_or(s.kind.default_h_over_dx(self.tank.shape.dim()))
+    }
+
+    /// The wall layers the kernel's support 2h spans, ⌈2h/dx⌉: the fewest a tank may have.
+    pub fn support_layers(&self) -> u32 {
+        (2.0 * self.h_over_dx() - 1e-9).ceil() as u32
     }
 
     /// Whether (x, z) lies strictly inside a 3-D tank's plan.

@@ -226,7 +226,7 @@ impl Case {
     /// The scheme's parameters, and enough wall layers for the kernel's support.
     fn check_scheme(&self) -> Result<(), (String, String)> {
         let s = &self.scheme;
-        let h_over_dx = s.h_over_dx();
+        let h_over_dx = self.h_over_dx();
         if !(h_over_dx.is_finite() && (1.0..=4.0).contains(&h_over_dx)) {
             return err(
                 "scheme.h_over_dx",
@@ -235,7 +235,7 @@ impl Case {
                 ),
             );
         }
-        let layers_needed = s.support_layers();
+        let layers_needed = self.support_layers();
         let wall_layers = self.wall_layers();
         if wall_layers < layers_needed {
             return err(
@@ -499,8 +499,8 @@ impl Case {
             ),
             ("excitation.scale", self.excitation.scale.unwrap_or(1.0)),
             // Terms the solver switches off where they vanish or overflow in f32.
-            ("scheme.phi_factor", self.scheme.phi_factor * self.scheme.h_over_dx() * dx),
-            ("scheme.phi_factor", (self.scheme.phi_factor * self.scheme.h_over_dx() * dx).powi(2)),
+            ("scheme.phi_factor", self.scheme.phi_factor * self.h_over_dx() * dx),
+            ("scheme.phi_factor", (self.scheme.phi_factor * self.h_over_dx() * dx).powi(2)),
             ("scheme.free_surface_beta", self.scheme.free_surface_beta),
             ("scheme.free_surface_beta", self.scheme.free_surface_beta * self.fluid.density),
         ];

@@ -18,7 +18,7 @@ impl Case {
     /// face, lies within 2h of each other and interacts through the plate.
     fn baffle_warnings(&self) -> Vec<(String, String)> {
         let dx = self.particles.spacing;
-        let support = 2.0 * self.scheme.h_over_dx() * dx;
+        let support = 2.0 * self.h_over_dx() * dx;
         let thin = |t: f64| t + dx < support - 1e-9 * dx;
         self.tank
             .baffles

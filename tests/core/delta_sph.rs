@@ -27,9 +27,10 @@ use common::mean;
 
 /// dx = 0.025 m (800 fluid particles), 2 s of settling with the case's damping. Over the last
 /// 0.2 s: the force on the left wall's particles within 1 % of ρgH²/2 = 1 225 N/m (measured
-/// +0.33 %; +0.20 % at 0.02 m, +0.04 % at 0.01 m), the face-pressure probe within 0.3 % of the
-/// wall-particle load (measured +0.02 %), the vertical forces on all walls within 1 % of the
-/// fluid's weight, and the gauge at the left wall within dx/4 of the fill level (measured −2.9 mm).
+/// +0.55 % with the 2-D default h = 2.5 dx; +0.34 % at 0.02 m, +0.07 % at 0.01 m), the
+/// face-pressure probe within 0.3 % of the wall-particle load (measured −0.06 %), the vertical
+/// forces on all walls within 1 % of the fluid's weight, and the gauge at the left wall within
+/// dx/4 of the fill level (measured −4.0 mm).
 #[test]
 fn settled_column_carries_the_hydrostatic_wall_load_and_keeps_its_level() {
     let dx = 0.025;
@@ -56,7 +57,8 @@ fn settled_column_carries_the_hydrostatic_wall_load_and_keeps_its_level() {
 /// The first two forcing periods of the paper's resonant shaking (1 s of settling first), at
 /// dx = 0.05 and 0.025 m: the RMS difference between the gauge at the left wall (from the fill
 /// level) and linear potential flow, over the peak of the linear wave height, falls as dx halves
-/// and is below 10 % at 0.025 m (measured 7.0 % and 4.4 %).
+/// and is below 10 % at 0.025 m (measured 11.0 % and 5.6 % with h = 2.5 dx; 7.0 % and 4.4 % with
+/// 2 dx: the larger kernel is coarser at 0.05 m, where its support spans half the depth).
 #[test]
 fn wave_height_at_the_wall_converges_toward_linear_theory() {
     let omega = 5.311f64;
@@ -86,9 +88,9 @@ fn wave_height_at_the_wall_converges_toward_linear_theory() {
 
 /// Free sloshing at dx = 0.025 m: the case's resonant forcing (A = 9.3 mm) for two periods, then
 /// free to t = 10 s. Half a period after the forcing stops, the left-wall gauge's peak-to-peak
-/// height decays with ζ below 0.5 % (measured 0.34 %; with main's earlier δ-SPH defaults,
-/// h = 1.5 dx, α = 0.01 and viscous walls, 0.87 %), and its period lies within 1 % of
-/// 2π/ω₁ = 1.1824 s (measured +0.07 %).
+/// height decays with ζ below 0.5 % (measured 0.237 % with h = 2.5 dx, 0.34 % with 2 dx; with the
+/// earlier δ-SPH defaults, h = 1.5 dx, α = 0.01 and viscous walls, 0.87 %), and its period lies
+/// within 1 % of 2π/ω₁ = 1.1824 s (measured +0.21 %).
 #[test]
 fn free_sloshing_decays_at_the_low_dissipation_rate() {
     let c = case(&["particles.spacing=0.025", "excitation.duration=2.3662", "time.end=10.0"]);
