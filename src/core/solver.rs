@@ -230,7 +230,7 @@ pub fn case_params((case, r): (&Case, &Resolved), scheme: &Scheme, setup: &Setup
         gauge_top: case.tank.height,
         gauge_step: 0.5 * dx,
     };
-    let grid = crate::setup::grid(case, r, scheme.walk_reach);
+    let grid = crate::setup::grid(case, r, (scheme.walk_reach)(case.h_over_dx()));
     SimParams::new((case, r), scheme.kernel, &grid, setup.pos.len(), probes)
 }
 

@@ -257,7 +257,8 @@ fn each_dispatch_matches_its_cpu_twin_on_random_input() {
 fn batched_steps_equal_op_by_op_steps() {
     gpu_test(|| {
         for &scheme in SCHEMES {
-            let (p, state, inputs) = random_particles(1000, 3, scheme, scheme.walk_reach);
+            // The walk the scheme takes at h = 2 dx (in 3-D δ-SPH, cells of h).
+            let (p, state, inputs) = random_particles(1000, 3, scheme, (scheme.walk_reach)(2.0));
             let start = Start { scheme, params: p, state: &state, inputs: &inputs, steps: 0 };
             let mut gpu = GpuEngine::new(device(), &start, 8, DEFAULT_WORKGROUP);
             let mut cpu = CpuEngine::new(&start);

@@ -59,10 +59,19 @@ fn initial_state(init: &InitialParticles) -> StepState {
     init.state(FIELDS)
 }
 
+/// The walk's reach for h/dx: in 3-D with h ≥ 2 dx, cells of h (5 × 5 × 5 of them hold 3.7
+/// times the support's volume, where 3 × 3 × 3 cells of 2h hold 6.4 times: 42 % fewer
+/// candidates, and a cell of h still holds the 8 particles of a lane block); otherwise cells of
+/// 2h (in 3-D at 1.5 dx a cell of h holds 3.4 particles and the lane blocks break up: twice as
+/// slow). Measured in docs/performance.md, "3-D: cells of h".
+fn walk_reach(h_over_dx: f64) -> u32 {
+    if crate::shared::dim::DIM == 3 && h_over_dx >= 2.0 - 1e-9 { 2 } else { 1 }
+}
+
 pub const SCHEME: Scheme = Scheme {
     name: "delta-sph",
     kernel: KernelKind::Wendland,
-    walk_reach: 1,
+    walk_reach,
     fields: FIELDS,
     recording: RECORDING,
     initial_state,

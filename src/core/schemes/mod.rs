@@ -73,8 +73,9 @@ pub const fn join<const N: usize>(a: &[FieldDecl], b: &[FieldDecl]) -> [FieldDec
 pub struct Scheme {
     pub name: &'static str,
     pub kernel: KernelKind,
-    /// Cells the neighbour walk reaches on each side (the grid's cells are 2h over this).
-    pub walk_reach: u32,
+    /// Cells the neighbour walk reaches on each side for a case's h/dx (the grid's cells are 2h
+    /// over this).
+    pub walk_reach: fn(h_over_dx: f64) -> u32,
     pub fields: &'static [FieldDecl],
     pub recording: Recording,
     /// The step state before the first step, by id: every checkpointed field of `fields`.

@@ -55,7 +55,7 @@ pub const SCHEME: Scheme = Scheme {
     name: "ono2007",
     kernel: KernelKind::CubicSpline,
     // The paper's reproduction keeps its 3 × 3 walk over cells of 2h (and so its bits).
-    walk_reach: 1,
+    walk_reach: |_| 1,
     fields: FIELDS,
     recording: RECORDING,
     initial_state,
