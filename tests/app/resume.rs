@@ -285,7 +285,7 @@ fn blow_up_leaves_the_last_good_state_to_resume_from() {
 /// after a periodic checkpoint, then resume, gives the uninterrupted run's files byte for byte.
 #[test]
 fn delta_sph_sigkill_then_resume_is_bit_identical() {
-    let files = ["timeseries.csv", "wall_pressure.csv", "gauges.csv", "particles/000900.csv"];
+    let files = ["timeseries.csv", "wall_pressure.csv", "gauges.csv", "particles/000800.csv"];
     let (extra, checkpointing) = (["particles.spacing=0.05"], ["output.checkpoint_every=600"]);
     killed_and_resumed_equals_uninterrupted(
         "cases/paper-tank-delta-sph.toml",
