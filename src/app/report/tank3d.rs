@@ -505,10 +505,11 @@ fn pressure_profile(r: &mut Report) -> Result<(), String> {
         .filter(|x| x.t >= start)
         .max_by(|a, b| a.base_shear.unwrap_or(0.0).abs().total_cmp(&b.base_shear.unwrap_or(0.0).abs()));
     let Some(peak) = peak else { return Ok(()) };
+    let (peak_t, peak_step) = (peak.t, peak.step);
     let line = |step: u64| -> Vec<(f64, f64)> {
         rows.iter().filter(|w| w.step == step && w.wall == "right").map(|w| (w.y, w.p)).collect()
     };
-    let steps: Vec<u64> = r.rows.iter().filter(|x| (x.t - peak.t).abs() <= PROFILE_WINDOW).map(|x| x.step).collect();
+    let steps: Vec<u64> = r.rows.iter().filter(|x| (x.t - peak_t).abs() <= PROFILE_WINDOW).map(|x| x.step).collect();
     let at_rest = line(rest);
     let depth = r.case.fluid.depth;
     let mut sph: Vec<(f64, f64)> = at_rest.iter().filter(|a| a.0 <= depth).map(|a| (0.0, a.0)).collect();
@@ -518,7 +519,7 @@ fn pressure_profile(r: &mut Report) -> Result<(), String> {
         }
     }
     let tank = cylinder_of(&r.case);
-    let last = steps.iter().copied().max().unwrap_or(peak.step);
+    let last = steps.iter().copied().max().unwrap_or(peak_step);
     let (fx, _) = forcing(&r.case, r.resolved.dt, last)?;
     let modal = tank.pseudo_accelerations(&fx, r.resolved.dt);
     let zs: Vec<f64> = (0..=50).map(|k| depth * k as f64 / 50.0).collect();
@@ -532,6 +533,8 @@ fn pressure_profile(r: &mut Report) -> Result<(), String> {
                 (acc.impulsive + w.impulsive / n, acc.convective + w.convective / n, acc.residual + w.residual / n);
         }
     }
+    let totals: Vec<f64> = prof.iter().map(|w| w.total()).collect();
+    profile_table(r, peak_t, &sph, depth, &totals);
     let lines = [
         Line::solid("SPH, p − p at rest", sph, BLUE),
         Line::dashed(
@@ -542,7 +545,7 @@ fn pressure_profile(r: &mut Report) -> Result<(), String> {
         Line::dotted("theory, impulsive", prof.iter().zip(&zs).map(|(w, &z)| (w.impulsive, z)).collect(), GREEN),
     ];
     let title =
-        format!("Dynamic pressure up the +x wall (θ = 0), t = {:.2} ± {PROFILE_WINDOW} s (peak base shear)", peak.t);
+        format!("Dynamic pressure up the +x wall (θ = 0), t = {:.2} ± {PROFILE_WINDOW} s (peak base shear)", peak_t);
     let p = r.path("wall_pressure_profile.png");
     let fig = Figure {
         path: &p,
@@ -552,4 +555,52 @@ fn pressure_profile(r: &mut Report) -> Result<(), String> {
         note: None,
     };
     plot::lines(&fig, &lines, f64::NEG_INFINITY)
+}
+
+/// The profile of `pressure_profile` as a table up to 0.8 H: the SPH wall points (pressure,
+/// height) at or below it, about ten of them evenly picked, each with the theory at its height,
+/// interpolated between the theory's values at `depth` · k/50 (k = 0 … 50).
+fn profile_table(r: &mut Report, t: f64, sph: &[(f64, f64)], depth: f64, theory: &[f64]) {
+    let below: Vec<&(f64, f64)> = sph.iter().filter(|p| p.1 <= 0.8 * depth).collect();
+    if below.is_empty() || theory.len() < 2 {
+        return;
+    }
+    let _ = writeln!(
+        r.md,
+        "\n### Dynamic pressure up the +x wall (θ = 0), t = {t:.2} ± {PROFILE_WINDOW} s (peak base shear)\n"
+    );
+    let _ = writeln!(
+        r.md,
+        "| height y (m) | y / H | SPH, p − p at rest (Pa) | theory, impulsive + convective (Pa) | SPH / theory |\n|---|---|---|---|---|"
+    );
+    for &&(p, y) in below.iter().step_by(below.len().div_ceil(10)) {
+        let th = at_height(theory, depth, y);
+        let _ = writeln!(r.md, "| {y:.3} | {:.2} | {:.1} | {:.1} | {:.3} |", y / depth, Num(p), Num(th), Num(p / th));
+    }
+}
+
+/// The value at height y of a profile sampled at `depth` · k/(n − 1), linear between samples
+/// and held at the ends.
+fn at_height(profile: &[f64], depth: f64, y: f64) -> f64 {
+    let last = profile.len() - 1;
+    let f = (y / depth * last as f64).clamp(0.0, last as f64);
+    let i = (f.floor() as usize).min(last - 1);
+    let w = f - i as f64;
+    profile[i] * (1.0 - w) + profile[i + 1] * w
+}
+
+#[cfg(test)]
+mod tests {
+    use super::at_height;
+
+    /// Linear between samples, exact at them, held beyond the ends.
+    #[test]
+    fn a_profile_is_read_at_any_height() {
+        let p = [0.0, 10.0, 30.0];
+        assert_eq!(at_height(&p, 1.0, 0.5), 10.0);
+        assert_eq!(at_height(&p, 1.0, 0.75), 20.0);
+        assert_eq!(at_height(&p, 1.0, 1.0), 30.0);
+        assert_eq!(at_height(&p, 1.0, -0.1), 0.0);
+        assert_eq!(at_height(&p, 1.0, 1.2), 30.0);
+    }
 }
