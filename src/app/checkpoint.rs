@@ -15,7 +15,10 @@ use sloshsph_facade::StateBytes;
 use std::path::Path;
 
 pub const FILE: &str = "checkpoint.bin";
-pub const VERSION: u32 = 2;
+/// 3: the header's case names h/dx, α and the wall layers it ran with (`Case::pinned`), so
+/// that a later build's defaults cannot change a resumed run; a version-2 checkpoint left them
+/// to the defaults of the build that wrote it, which this build cannot know.
+pub const VERSION: u32 = 3;
 const MAGIC: &[u8; 8] = b"SLOSHCK2";
 /// The most bytes per particle of any scheme's step state (δ-SPH's in 3-D: three vectors, the
 /// density and the kind), for the size cap.
@@ -92,7 +95,10 @@ pub fn decode(name: &str, data: &[u8]) -> Result<(Header, StateBytes), String> {
     let (json, payload) = body[16..].split_at(hl as usize);
     let header: Header = serde_json::from_slice(json).map_err(|e| bad(&format!("header: {e}")))?;
     if header.version != VERSION {
-        return Err(bad(&format!("version {} (this build reads {VERSION})", header.version)));
+        return Err(bad(&format!(
+            "version {} (this build reads {VERSION}): an earlier build's checkpoint rests on that build's defaults; resume it with that build, or run the case again",
+            header.version
+        )));
     }
     // The scheme is the header's case's (`scheme.kind`): its fields are the payload's records.
     let kind = header.case.scheme.kind;

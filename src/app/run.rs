@@ -527,7 +527,7 @@ impl<'a> Run<'a> {
             run_id: self.dir.run_id(),
             case_file: self.loaded.file.clone(),
             overrides: self.loaded.overrides.clone(),
-            case: self.loaded.case.clone(),
+            case: self.loaded.case.pinned(),
             dt: self.loaded.resolved.dt,
             step,
             n_particles: self.sim.layout().particles() as u64,

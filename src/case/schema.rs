@@ -186,7 +186,8 @@ pub enum SchemeKind {
 }
 
 /// δ-SPH's default h/dx in 2-D: with h = 2.5 dx the free sloshing of the paper's tank decays at
-/// ζ = 0.14 % (0.24 % with 2 dx, 1.1 % with 1.5 dx) and the contact-line spikes at dx/4 are gone
+/// ζ = 0.14 % over 25 s (0.24 % with 2 dx; over the first 5 s 0.10 %, against 0.74 % with the
+/// earlier 1.5 dx and artificial viscosity) and the contact-line spikes at dx/4 are gone
 /// (docs/validation.md, "The smoothing length, δ-SPH").
 pub const DELTA_SPH_H_OVER_DX_2D: f64 = 2.5;
 /// δ-SPH's default h/dx in 3-D: 2 dx, where 2.5 dx would cost about twice as much a step (the
@@ -542,6 +543,16 @@ impl Case {
     /// The wall layers: the case's, or as many as the support 2h spans, ⌈2h/dx⌉.
     pub fn wall_layers(&self) -> u32 {
         self.tank.wall_layers.unwrap_or(self.support_layers())
+    }
+
+    /// The case with the defaults that depend on the build written out (h/dx, α, the wall
+    /// layers): what a checkpoint keeps, so that a resumed run is the run that was started.
+    pub fn pinned(&self) -> Case {
+        let mut c = self.clone();
+        c.scheme.h_over_dx = Some(self.h_over_dx());
+        c.scheme.alpha_pi = Some(self.scheme.alpha_pi());
+        c.tank.wall_layers = Some(self.wall_layers());
+        c
     }
 
     /// h/dx: the case's, or its scheme kind's default for the tank's dimensions.

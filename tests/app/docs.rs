@@ -214,7 +214,8 @@ fn check_is_quiet_on_the_shipped_cases_and_says_why_when_at_risk() {
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(out.contains("warning") && out.contains("\"keep\"") && out.contains("blew up"), "{out}");
     assert!(!out.contains("Keep") && !out.contains("Clamp"), "{out}");
-    // δ-SPH's default h = 2 dx reaches through the baffled tank's 0.04 m plate: said, with the fix.
+    // h = 2 dx (and the 2-D default 2.5 dx) reaches through the baffled tank's 0.04 m plate: said,
+    // with the fix.
     let o = sloshsph().args(["check", "cases/baffled-tank.toml", "--set", "scheme.h_over_dx=2.0"]).output().unwrap();
     let all = format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
     assert!(all.contains("tank.baffles[0].thickness") && all.contains("0.060 m thick"), "{all}");

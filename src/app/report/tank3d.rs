@@ -573,9 +573,12 @@ fn profile_table(r: &mut Report, t: f64, sph: &[(f64, f64)], depth: f64, theory:
         r.md,
         "| height y (m) | y / H | SPH, p − p at rest (Pa) | theory, impulsive + convective (Pa) | SPH / theory |\n|---|---|---|---|---|"
     );
+    // A ratio where the theory is within a thousandth of its largest magnitude of zero says nothing.
+    let tiny = 1e-3 * theory.iter().fold(0.0f64, |m, t| m.max(t.abs()));
     for &&(p, y) in below.iter().step_by(below.len().div_ceil(10)) {
         let th = at_height(theory, depth, y);
-        let _ = writeln!(r.md, "| {y:.3} | {:.2} | {:.1} | {:.1} | {:.3} |", y / depth, Num(p), Num(th), Num(p / th));
+        let ratio = if th.abs() > tiny { format!("{:.3}", Num(p / th)) } else { "–".to_string() };
+        let _ = writeln!(r.md, "| {y:.3} | {:.2} | {:.1} | {:.1} | {ratio} |", y / depth, Num(p), Num(th));
     }
 }
 

@@ -10,7 +10,8 @@
 //!   per h², the 3×3 cell walk (one plane: `grid_nz` = 1).
 //! - 3-D: `Vector` is `glam::Vec3` (`vec3<f32>`; stored as `Packed`, three f32, since an
 //!   array<vec3<f32>> would pad each element to 16 bytes: 12 B per vector in both engines), mass
-//!   ρ0·dx³, σ per h³, the 3×3×3 walk. The stress layout (σxx, σyy, σxy, p) is the paper's 2-D
+//!   ρ0·dx³, σ per h³, the walk over planes in z (3×3×3 cells of 2h, or 5×5×5 cells of h where the
+//!   scheme's `walk_reach` says so). The stress layout (σxx, σyy, σxy, p) is the paper's 2-D
 //!   scheme's, which the 3-D build does not offer (`schemes::of_kind`).
 
 #[cfg(all(feature = "dim2", feature = "dim3"))]
