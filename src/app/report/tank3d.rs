@@ -533,8 +533,10 @@ fn pressure_profile(r: &mut Report) -> Result<(), String> {
                 (acc.impulsive + w.impulsive / n, acc.convective + w.convective / n, acc.residual + w.residual / n);
         }
     }
+    let title =
+        format!("Dynamic pressure up the +x wall (θ = 0), t = {peak_t:.2} ± {PROFILE_WINDOW} s (peak base shear)");
     let totals: Vec<f64> = prof.iter().map(|w| w.total()).collect();
-    profile_table(r, peak_t, &sph, depth, &totals);
+    profile_table(r, &title, &sph, depth, &totals);
     let lines = [
         Line::solid("SPH, p − p at rest", sph, BLUE),
         Line::dashed(
@@ -544,8 +546,6 @@ fn pressure_profile(r: &mut Report) -> Result<(), String> {
         ),
         Line::dotted("theory, impulsive", prof.iter().zip(&zs).map(|(w, &z)| (w.impulsive, z)).collect(), GREEN),
     ];
-    let title =
-        format!("Dynamic pressure up the +x wall (θ = 0), t = {:.2} ± {PROFILE_WINDOW} s (peak base shear)", peak_t);
     let p = r.path("wall_pressure_profile.png");
     let fig = Figure {
         path: &p,
@@ -560,15 +560,12 @@ fn pressure_profile(r: &mut Report) -> Result<(), String> {
 /// The profile of `pressure_profile` as a table up to 0.8 H: the SPH wall points (pressure,
 /// height) at or below it, about ten of them evenly picked, each with the theory at its height,
 /// interpolated between the theory's values at `depth` · k/50 (k = 0 … 50).
-fn profile_table(r: &mut Report, t: f64, sph: &[(f64, f64)], depth: f64, theory: &[f64]) {
+fn profile_table(r: &mut Report, title: &str, sph: &[(f64, f64)], depth: f64, theory: &[f64]) {
     let below: Vec<&(f64, f64)> = sph.iter().filter(|p| p.1 <= 0.8 * depth).collect();
     if below.is_empty() || theory.len() < 2 {
         return;
     }
-    let _ = writeln!(
-        r.md,
-        "\n### Dynamic pressure up the +x wall (θ = 0), t = {t:.2} ± {PROFILE_WINDOW} s (peak base shear)\n"
-    );
+    let _ = writeln!(r.md, "\n### {title}\n");
     let _ = writeln!(
         r.md,
         "| height y (m) | y / H | SPH, p − p at rest (Pa) | theory, impulsive + convective (Pa) | SPH / theory |\n|---|---|---|---|---|"
