@@ -51,3 +51,29 @@ pub fn mean(v: impl Iterator<Item = f64>) -> f64 {
     let (s, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
     s / n as f64
 }
+
+/// Runs `steps` steps twice from the same start, reading every step's probes and then those of
+/// `read` only (as a run does, `ProbeSteps::of_run`): the state after them and the probes of the
+/// steps read are the same bit for bit, so the work a backend leaves out on the unread steps
+/// (the probes, the wall particles' loads) is work only the probes need. `mk` builds the solver.
+pub fn assert_unread_probes_change_nothing<S: sloshsph_facade::Solver>(
+    mk: impl Fn() -> S,
+    steps: usize,
+    read: sloshsph_facade::ProbeSteps,
+) {
+    let (mut all, every) = run_steps(mk(), steps);
+    let mut some = mk();
+    some.set_probe_steps(read);
+    let (mut some, probes) = run_steps(some, steps);
+    let read_steps: Vec<usize> = (0..steps).filter(|&k| read.wants(k as u64)).collect();
+    assert!(read_steps.len() > 1 && read_steps.len() < steps / 2, "the test reads a few steps");
+    for k in read_steps {
+        assert_eq!(every[k], probes[k], "the probes of step {k}");
+    }
+    let (a, b) = (all.snapshot().expect("snapshot"), some.snapshot().expect("snapshot"));
+    let bits = |s: &sloshsph_facade::Snapshot| {
+        let v = s.pos.iter().chain(&s.vel).flatten().chain(&s.rho).chain(&s.p);
+        v.map(|x| x.to_bits()).collect::<Vec<u32>>()
+    };
+    assert!(bits(&a) == bits(&b), "the state after {steps} steps differs");
+}

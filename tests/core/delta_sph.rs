@@ -139,3 +139,14 @@ fn wall_particle_forces_are_equal_and_opposite_to_the_walls_pull_on_the_fluid() 
     assert!(sx.abs() < 1e-6 * weight && sy.abs() < 1e-6 * weight, "net internal force ({sx}, {sy}) N/m");
     eprintln!("net internal force ({sx:.3e}, {sy:.3e}) N/m against a weight of {weight:.0} N/m");
 }
+
+/// A run reads the probes of its output steps only; on the other steps the CPU leaves out the
+/// wall particles' loads (`delta_force`) and the probes. Same state and same probes on the steps
+/// read as a run reading them all, bit for bit, on a shaken tank (dx = 0.05 m, 80 steps, every
+/// 9th step and one on each side of it read).
+#[test]
+fn steps_whose_probes_nobody_reads_change_nothing_else() {
+    let c = case(&["particles.spacing=0.05", "time.settling=0.01"]);
+    let read = sloshsph_facade::ProbeSteps { every: 9, half: 1 };
+    common::assert_unread_probes_change_nothing(|| Simulation::cpu(&c), 80, read);
+}

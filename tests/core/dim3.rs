@@ -160,3 +160,13 @@ fn three_d_cases_refuse_what_they_do_not_support() {
     let e = Simulation::new(&paper, &sloshsph_facade::BackendChoice::Cpu).err().expect("refused");
     assert!(e.contains("2-D"), "{e}");
 }
+
+/// As in 2-D (`delta_sph::steps_whose_probes_nobody_reads_change_nothing_else`), on the lab
+/// cylinder at D/dx = 20 with its defaults (h = 2 dx: the lane blocks on cells of h), 40 steps,
+/// every 7th read.
+#[test]
+fn steps_whose_probes_nobody_reads_change_nothing_else() {
+    let c = case(CYLINDER, &["particles.spacing=0.05", "time.settling=0.01"]);
+    let read = sloshsph_facade::ProbeSteps { every: 7, half: 0 };
+    common::assert_unread_probes_change_nothing(|| Simulation::cpu(&c), 40, read);
+}

@@ -129,6 +129,7 @@ impl CpuEngine {
                         arrays: BoundArrays::new(&mut self.arrays, pass, op.slots()),
                         lists: (self.mode == CpuMode::Listed).then_some(&mut self.lists),
                         probes,
+                        probes_read: !drive.skip_probes,
                     };
                     (pass.twin)(&mut args)?;
                 }

@@ -15,7 +15,9 @@
 //!
 //! For a wall particle w the same pair terms over its fluid neighbours give the force the fluid
 //! exerts on it, divided by the particle mass: equal and opposite to what the wall does to the
-//! fluid, pair by pair (the wall load probe of `wall_loads`).
+//! fluid, pair by pair (the wall load probe of `wall_loads`). It is the only reader of the
+//! walls' accelerations, so on a step whose probes nobody reads the CPU leaves the wall
+//! particles' walks out and writes 0 for them (the fluid's bits do not depend on it).
 
 use super::twin::TwinArgs;
 use super::{Domain, PassDef, entry};
@@ -41,6 +43,8 @@ struct Inputs<'a> {
     vol: &'a [f32],
     body: Vector,
     damping: f32,
+    /// Whether the wall particles' loads are computed (a probe reads them this step).
+    wall_loads: bool,
 }
 
 fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
@@ -57,6 +61,7 @@ fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
         vol: arr.get("vol"),
         body: a.step.body(),
         damping: a.step.damping,
+        wall_loads: a.probes_read,
     };
     let grid = GridFeed::<Wendland>::with_kernel(x.p, arr.get("cell_start"), x.pos);
     if a.lists.is_some() {
@@ -119,16 +124,23 @@ fn diffusion(x: &Inputs, i: &Side, j: &Side, vol_j: f32, d: Vector, g: f32) -> f
 }
 
 /// The end of a particle's sum: fluid gets the body force less the settling damping; a wall
-/// particle's dρ/dt is 0.
+/// particle's dρ/dt is 0, and its load 0 on a step that does not compute the wall loads.
 #[inline(always)]
 fn finish(x: &Inputs, i: &Side, a: Vector, dr: f32) -> (Vector, f32) {
-    if i.fluid { ((a + x.body) - x.damping * i.v, dr) } else { (a, 0.0) }
+    match (i.fluid, x.wall_loads) {
+        (true, _) => ((a + x.body) - x.damping * i.v, dr),
+        (false, true) => (a, 0.0),
+        (false, false) => (Vector::ZERO, 0.0),
+    }
 }
 
 /// The scalar twin: one particle's walk, pair by pair in the shader's order.
 #[inline(always)]
 fn particle(x: &Inputs, near: &mut impl Neighbours, i: usize) -> (Vector, f32) {
     let me = Side::of(x, i);
+    if !me.fluid && !x.wall_loads {
+        return (Vector::ZERO, 0.0);
+    }
     let (mut a, mut dr) = (Vector::ZERO, 0.0f32);
     near.visit(i, me.x, |q| {
         if !me.fluid && x.kind[q.j] != KIND_FLUID {

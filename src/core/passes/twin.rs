@@ -90,4 +90,7 @@ pub struct TwinArgs<'a> {
     pub lists: Option<&'a mut NeighbourLists>,
     /// Where the probe passes put the step's measurements.
     pub probes: &'a mut StepProbes,
+    /// Whether this step's probes are read (`ProbeSteps`): when not, a pass may leave out work
+    /// whose only reader is a probe (the wall particles' loads of `delta_force`).
+    pub probes_read: bool,
 }

@@ -45,12 +45,15 @@ mod avx2 {
     use std::arch::x86_64::*;
 
     /// Particles i0.. of a chunk: 8 at a time where 8 consecutive ones lie in one or two
-    /// neighbouring cells of a row, otherwise one by one with the scalar walk.
+    /// neighbouring cells of a row, otherwise one by one with the scalar walk; a wall particle
+    /// at the head of a block on a step without wall loads alone (it walks nothing).
     #[target_feature(enable = "avx2")]
     pub(super) fn blocks(x: &Inputs, mut grid: GridFeed<Wendland>, i0: usize, acc: &mut [Vector], drho: &mut [f32]) {
         let mut k = 0;
         while k < acc.len() {
-            if k + L <= acc.len()
+            let no_walk = !x.wall_loads && x.kind[i0 + k] != KIND_FLUID;
+            if !no_walk
+                && k + L <= acc.len()
                 && let Some(cells) = row_block(x.p, x.pos, grid.cell_start, i0 + k)
             {
                 let out = block(x, &grid, i0 + k, cells);
@@ -109,9 +112,9 @@ mod avx2 {
         let (mut ln, sides) = lanes_of(x, i0);
         let k = Consts::of(x, &grid.kernel);
         walk_block(x.p, grid.cell_start, cells, |j, part| {
-            if ln.any_fluid || x.kind[j] == KIND_FLUID {
-                let other = Side::of(x, j);
-                pair(x, &k, &mut ln, part, j, &other);
+            let fluid = x.kind[j] == KIND_FLUID;
+            if ln.any_fluid || fluid {
+                pair(x, &k, &mut ln, part, j, fluid);
             }
         });
         let a: [[f32; L]; DIM] = ln.a.map(cast);
@@ -131,6 +134,9 @@ mod avx2 {
         neg_rho0_inv_c0_sq: F,
         delta_hc0: F,
         body: [F; DIM],
+        /// α ≠ 0: with α = 0 (the default) Π is +0 for every pair (−0·vᵢⱼ·xᵢⱼ = +0 where
+        /// vᵢⱼ·xᵢⱼ < 0, else 0), so the lanes leave its division out: the same bits.
+        viscous: bool,
     }
 
     impl Consts {
@@ -149,6 +155,7 @@ mod avx2 {
                 neg_rho0_inv_c0_sq: splat(-(p.rho0 * p.inv_c0_sq)),
                 delta_hc0: splat(p.delta_hc0),
                 body: components(x.body).map(|b| splat(b)),
+                viscous: p.av_hc0 != 0.0,
             }
         }
     }
@@ -172,24 +179,27 @@ mod avx2 {
         _mm256_and_ps(_mm256_div_ps(num, den), lt(vdotx, _mm256_setzero_ps()))
     }
 
-    /// Neighbour j (`o`) for every lane: the lanes whose walk has the pair (j in their part of
-    /// the row, within the support, not two walls) add its terms as `particle` does, the others
-    /// keep their sums.
+    /// Neighbour j (fluid or not) for every lane: the lanes whose walk has the pair (j in their
+    /// part of the row, within the support, not two walls) add its terms as `particle` does, the
+    /// others keep their sums. Only j's position is read before the lanes are known (most
+    /// candidates have none); then the rest of its `Side`.
     #[target_feature(enable = "avx2")]
     #[inline]
-    fn pair(x: &Inputs, k: &Consts, ln: &mut Lanes, part: &RowPart, j: usize, o: &Side) {
-        let d: [F; DIM] = std::array::from_fn(|c| _mm256_sub_ps(ln.x[c], splat(components(o.x)[c])));
+    fn pair(x: &Inputs, k: &Consts, ln: &mut Lanes, part: &RowPart, j: usize, fluid: bool) {
+        let xj = components(x.pos[j]);
+        let d: [F; DIM] = std::array::from_fn(|c| _mm256_sub_ps(ln.x[c], splat(xj[c])));
         let r2 = dot(&d, &d);
-        let not_two_walls = if o.fluid { _mm256_castsi256_ps(_mm256_set1_epi32(-1)) } else { ln.fluid };
-        let on = _mm256_and_ps(_mm256_and_ps(part.has(j as u32), lt(r2, k.support2)), not_two_walls);
+        let within = _mm256_and_ps(part.has(j as u32), lt(r2, k.support2));
+        let on = if fluid { within } else { _mm256_and_ps(within, ln.fluid) };
         if _mm256_movemask_ps(on) == 0 {
             return;
         }
+        let o = Side::of(x, j);
         let g = grad_w_over_r(k, _mm256_sqrt_ps(r2));
         let dv: [F; DIM] = std::array::from_fn(|c| _mm256_sub_ps(ln.v[c], splat(components(o.v)[c])));
         let vdotx = dot(&dv, &d);
         let rho_j = splat(o.rho);
-        let pi = viscosity_pi(k, vdotx, r2, ln.rho, rho_j);
+        let pi = if k.viscous { viscosity_pi(k, vdotx, r2, ln.rho, rho_j) } else { _mm256_setzero_ps() };
         let both = if o.fluid { ln.fluid } else { _mm256_setzero_ps() };
         let pp = _mm256_blendv_ps(_mm256_add_ps(ln.push, splat(o.push)), _mm256_add_ps(ln.p, splat(o.p)), both);
         let pi = _mm256_blendv_ps(_mm256_mul_ps(k.av_wall, pi), pi, both);
