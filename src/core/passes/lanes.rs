@@ -41,27 +41,41 @@ pub fn dot(a: &[F; DIM], b: &[F; DIM]) -> F {
     s
 }
 
-/// The cells of particles i.. i+8 if they share a row (y, z), in x order over at most two
-/// neighbouring cells: then each lane walks the block's rows, in each row one index range
-/// within the block's. The particles are in cell order, so the first and the last particle's
-/// cells bound the others', and the next cell starts at its `cell_start`.
+/// A block of lanes from particle i: the particles i.. (at most 8, and below `end`) that lie in
+/// its cell or the next cell of its row, `live` of them (≥ 1), and each lane's cell, in x order;
+/// then each lane walks the block's rows, in each row one index range within the block's. A
+/// lane past the live ones walks as the last live one (its sums are dropped), so that a short
+/// block, at a chunk's end or where few particles share a cell, still takes the lanes. The
+/// particles are in cell order, so the cells' starts (`cell_start`) bound them.
 #[inline]
-pub fn row_block(p: &SimParams, pos: &[Vector], cell_start: &[u32], i: usize) -> Option<[[u32; 3]; L]> {
+pub fn row_block(
+    p: &SimParams,
+    pos: &[Vector],
+    cell_start: &[u32],
+    i: usize,
+    end: usize,
+) -> Option<([[u32; 3]; L], usize)> {
     let first = cell_coords(p, pos[i])?;
-    let last = cell_coords(p, pos[i + L - 1])?;
-    if last[1..] != first[1..] || last[0] < first[0] || last[0] > first[0] + 1 {
+    let cell = cell_index(p, first) as usize;
+    let next = *cell_start.get(cell + 1)? as usize;
+    let stop = if first[0] + 1 < p.grid_nx { *cell_start.get(cell + 2)? as usize } else { next };
+    if i >= next {
         return None;
     }
+    let live = stop.min(end).min(i + L) - i;
     let mut cells = [first; L];
-    if last[0] > first[0] {
-        let next = cell_start[cell_index(p, first) as usize + 1] as usize;
-        for (l, c) in cells.iter_mut().enumerate() {
-            if i + l >= next {
-                c[0] = first[0] + 1;
-            }
+    for (l, c) in cells.iter_mut().enumerate() {
+        if i + l.min(live - 1) >= next {
+            c[0] = first[0] + 1;
         }
     }
-    Some(cells)
+    Some((cells, live))
+}
+
+/// Particle i + l of a block with `live` lanes, or the last live one for a lane past them.
+#[inline(always)]
+pub fn lane_particle(i: usize, l: usize, live: usize) -> usize {
+    i + l.min(live - 1)
 }
 
 /// Lane l's part of one row of the walk: particles lo[l]..hi[l].

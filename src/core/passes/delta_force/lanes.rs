@@ -36,7 +36,7 @@ fn chunk(x: &Inputs, mut grid: GridFeed<Wendland>, i0: usize, acc: &mut [Vector]
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use super::super::{Inputs, Side, finish, particle};
-    use crate::passes::lanes::{F, L, RowPart, dot, lt, row_block, splat, walk_block};
+    use crate::passes::lanes::{F, L, RowPart, dot, lane_particle, lt, row_block, splat, walk_block};
     use crate::shared::dim::{DIM, Vector, components};
     use crate::shared::neighbours::GridFeed;
     use crate::shared::params::KIND_FLUID;
@@ -44,26 +44,27 @@ mod avx2 {
     use bytemuck::cast;
     use std::arch::x86_64::*;
 
-    /// Particles i0.. of a chunk: 8 at a time where 8 consecutive ones lie in one or two
-    /// neighbouring cells of a row, otherwise one by one with the scalar walk; a wall particle
-    /// at the head of a block on a step without wall loads alone (it walks nothing).
+    /// Particles i0.. of a chunk: up to 8 at a time where two or more consecutive ones lie in
+    /// one or two neighbouring cells of a row, otherwise one by one with the scalar walk; a wall
+    /// particle at the head of a block on a step without wall loads alone (it walks nothing).
     #[target_feature(enable = "avx2")]
     pub(super) fn blocks(x: &Inputs, mut grid: GridFeed<Wendland>, i0: usize, acc: &mut [Vector], drho: &mut [f32]) {
         let mut k = 0;
         while k < acc.len() {
             let no_walk = !x.wall_loads && x.kind[i0 + k] != KIND_FLUID;
-            if !no_walk
-                && k + L <= acc.len()
-                && let Some(cells) = row_block(x.p, x.pos, grid.cell_start, i0 + k)
-            {
-                let out = block(x, &grid, i0 + k, cells);
-                for (l, (a, d)) in out.into_iter().enumerate() {
-                    (acc[k + l], drho[k + l]) = (a, d);
+            let lanes = if no_walk { None } else { row_block(x.p, x.pos, grid.cell_start, i0 + k, i0 + acc.len()) };
+            match lanes {
+                Some((cells, live)) if live >= 2 => {
+                    let out = block(x, &grid, i0 + k, cells, live);
+                    for (l, (a, d)) in out.into_iter().take(live).enumerate() {
+                        (acc[k + l], drho[k + l]) = (a, d);
+                    }
+                    k += live;
                 }
-                k += L;
-            } else {
-                (acc[k], drho[k]) = particle(x, &mut grid, i0 + k);
-                k += 1;
+                _ => {
+                    (acc[k], drho[k]) = particle(x, &mut grid, i0 + k);
+                    k += 1;
+                }
             }
         }
     }
@@ -83,12 +84,13 @@ mod avx2 {
 
     #[target_feature(enable = "avx2")]
     #[inline]
-    fn lanes_of(x: &Inputs, i0: usize) -> (Lanes, [Side; L]) {
-        let s: [Side; L] = std::array::from_fn(|l| Side::of(x, i0 + l));
+    fn lanes_of(x: &Inputs, i0: usize, live: usize) -> (Lanes, [Side; L]) {
+        let at = |l: usize| lane_particle(i0, l, live);
+        let s: [Side; L] = std::array::from_fn(|l| Side::of(x, at(l)));
         // Plain copies of the particles' fields, lane by lane (no arithmetic: the same bits).
-        let load = |a: &[f32]| -> F { cast::<[f32; L], F>(a[i0..i0 + L].try_into().expect("8 particles")) };
+        let load = |a: &[f32]| -> F { cast::<[f32; L], F>(std::array::from_fn(|l| a[at(l)])) };
         let comp = |a: &[Vector]| -> [F; DIM] {
-            std::array::from_fn(|c| cast::<[f32; L], F>(std::array::from_fn(|l| components(a[i0 + l])[c])))
+            std::array::from_fn(|c| cast::<[f32; L], F>(std::array::from_fn(|l| components(a[at(l)])[c])))
         };
         let fluid: F = cast(s.map(|s| if s.fluid { f32::from_bits(!0) } else { 0.0 }));
         let lanes = Lanes {
@@ -105,11 +107,18 @@ mod avx2 {
         (lanes, s)
     }
 
-    /// The walk of 8 particles of one row of cells (`cells`, in x order) from particle i0.
+    /// The walk of the `live` particles from i0 in one row of cells (`cells`, in x order), one
+    /// per lane (the lanes past them repeat the last).
     #[target_feature(enable = "avx2")]
     #[inline]
-    fn block(x: &Inputs, grid: &GridFeed<Wendland>, i0: usize, cells: [[u32; 3]; L]) -> [(Vector, f32); L] {
-        let (mut ln, sides) = lanes_of(x, i0);
+    fn block(
+        x: &Inputs,
+        grid: &GridFeed<Wendland>,
+        i0: usize,
+        cells: [[u32; 3]; L],
+        live: usize,
+    ) -> [(Vector, f32); L] {
+        let (mut ln, sides) = lanes_of(x, i0, live);
         let k = Consts::of(x, &grid.kernel);
         walk_block(x.p, grid.cell_start, cells, |j, part| {
             let fluid = x.kind[j] == KIND_FLUID;

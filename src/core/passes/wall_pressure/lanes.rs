@@ -33,7 +33,7 @@ fn chunk(x: &Inputs, mut grid: GridFeed<Wendland>, i0: usize, out: &mut [f32]) {
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use super::super::{Inputs, fluid_pressure, pressure};
-    use crate::passes::lanes::{F, L, dot, lt, row_block, splat, walk_block};
+    use crate::passes::lanes::{F, L, dot, lane_particle, lt, row_block, splat, walk_block};
     use crate::shared::dim::{DIM, Vector, add_dot, components};
     use crate::shared::neighbours::GridFeed;
     use crate::shared::params::KIND_FLUID;
@@ -41,22 +41,23 @@ mod avx2 {
     use bytemuck::cast;
     use std::arch::x86_64::*;
 
-    /// Particles i0.. of a chunk: 8 at a time where 8 consecutive ones hold a wall particle and
-    /// lie in one or two neighbouring cells of a row, otherwise one by one.
+    /// Particles i0.. of a chunk: up to 8 at a time where two or more consecutive ones lie in
+    /// one or two neighbouring cells of a row and one of them is a wall particle, otherwise one
+    /// by one (a fluid particle's pressure walks nothing).
     #[target_feature(enable = "avx2")]
     pub(super) fn blocks(x: &Inputs, mut grid: GridFeed<Wendland>, i0: usize, out: &mut [f32]) {
         let mut k = 0;
         while k < out.len() {
             let i = i0 + k;
-            if k + L <= out.len()
-                && x.kind[i..i + L].iter().any(|&t| t != KIND_FLUID)
-                && let Some(cells) = row_block(x.p, x.pos, grid.cell_start, i)
-            {
-                out[k..k + L].copy_from_slice(&block(x, &grid, i, cells));
-                k += L;
-            } else {
-                out[k] = pressure(x, &mut grid, i);
-                k += 1;
+            match row_block(x.p, x.pos, grid.cell_start, i, i0 + out.len()) {
+                Some((cells, live)) if live >= 2 && x.kind[i..i + live].iter().any(|&t| t != KIND_FLUID) => {
+                    out[k..k + live].copy_from_slice(&block(x, &grid, i, cells, live)[..live]);
+                    k += live;
+                }
+                _ => {
+                    out[k] = pressure(x, &mut grid, i);
+                    k += 1;
+                }
             }
         }
     }
@@ -68,16 +69,18 @@ mod avx2 {
         sr: [F; DIM],
     }
 
-    /// The pressures of particles i0..i0+8 of one row of cells (`cells`, in x order).
+    /// The pressures of the `live` particles from i0 in one row of cells (`cells`, in x order),
+    /// one per lane (the lanes past them repeat the last).
     #[target_feature(enable = "avx2")]
     #[inline]
-    fn block(x: &Inputs, grid: &GridFeed<Wendland>, i0: usize, cells: [[u32; 3]; L]) -> [f32; L] {
+    fn block(x: &Inputs, grid: &GridFeed<Wendland>, i0: usize, cells: [[u32; 3]; L], live: usize) -> [f32; L] {
         let p = x.p;
         let kernel = grid.kernel.0;
-        let wall: [bool; L] = std::array::from_fn(|l| x.kind[i0 + l] != KIND_FLUID);
+        let at = |l: usize| lane_particle(i0, l, live);
+        let wall: [bool; L] = std::array::from_fn(|l| x.kind[at(l)] != KIND_FLUID);
         let wall_lanes: F = cast(wall.map(|w| if w { f32::from_bits(!0) } else { 0.0 }));
         let xi: [F; DIM] =
-            std::array::from_fn(|c| cast::<[f32; L], F>(std::array::from_fn(|l| components(x.pos[i0 + l])[c])));
+            std::array::from_fn(|c| cast::<[f32; L], F>(std::array::from_fn(|l| components(x.pos[at(l)])[c])));
         let (support2, inv_h, sigma) = (splat(p.support2), splat(kernel.inv_h), splat(kernel.sigma));
         let mut s = Sums { sp: _mm256_setzero_ps(), sw: _mm256_setzero_ps(), sr: [_mm256_setzero_ps(); DIM] };
         walk_block(p, grid.cell_start, cells, |j, part| {
@@ -104,7 +107,7 @@ mod avx2 {
         let sr: [[f32; L]; DIM] = s.sr.map(cast);
         std::array::from_fn(|l| {
             if !wall[l] {
-                return fluid_pressure(p, x.rho[i0 + l]);
+                return fluid_pressure(p, x.rho[at(l)]);
             }
             let sr = Vector::from_array(std::array::from_fn(|c| sr[c][l]));
             // As `extrapolated_pressure` ends, then `pressure`'s max(·, 0).
