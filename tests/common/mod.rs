@@ -53,14 +53,15 @@ pub fn mean(v: impl Iterator<Item = f64>) -> f64 {
 }
 
 /// Runs `steps` steps twice from the same start, reading every step's probes and then those of
-/// `read` only (as a run does, `ProbeSteps::of_run`): the state after them and the probes of the
-/// steps read are the same bit for bit, so the work a backend leaves out on the unread steps
-/// (the probes, the wall particles' loads) is work only the probes need. `mk` builds the solver.
+/// `read` only (as a run does, `ProbeSteps::of_run`): the checkpointed state after them and the
+/// probes of the steps read are the same bit for bit, so the work a backend leaves out on the
+/// unread steps (the probes, the wall particles' loads) is work only the probes need. `mk`
+/// builds the solver; the second one is returned (its last step is unread when `steps − 1` is).
 pub fn assert_unread_probes_change_nothing<S: sloshsph_facade::Solver>(
     mk: impl Fn() -> S,
     steps: usize,
     read: sloshsph_facade::ProbeSteps,
-) {
+) -> S {
     let (mut all, every) = run_steps(mk(), steps);
     let mut some = mk();
     some.set_probe_steps(read);
@@ -68,12 +69,33 @@ pub fn assert_unread_probes_change_nothing<S: sloshsph_facade::Solver>(
     let read_steps: Vec<usize> = (0..steps).filter(|&k| read.wants(k as u64)).collect();
     assert!(read_steps.len() > 1 && read_steps.len() < steps / 2, "the test reads a few steps");
     for k in read_steps {
-        assert_eq!(every[k], probes[k], "the probes of step {k}");
+        assert!(probe_bits(&every[k]) == probe_bits(&probes[k]), "the probes of step {k}");
     }
-    let (a, b) = (all.snapshot().expect("snapshot"), some.snapshot().expect("snapshot"));
-    let bits = |s: &sloshsph_facade::Snapshot| {
-        let v = s.pos.iter().chain(&s.vel).flatten().chain(&s.rho).chain(&s.p);
-        v.map(|x| x.to_bits()).collect::<Vec<u32>>()
-    };
-    assert!(bits(&a) == bits(&b), "the state after {steps} steps differs");
+    let (a, b) = (all.state().expect("state"), some.state().expect("state"));
+    assert!(a == b, "the checkpointed state after {steps} steps differs");
+    some
+}
+
+/// Every value of a step's probes as bits (so that ±0 and NaN count as they are).
+fn probe_bits(p: &sloshsph_facade::StepProbes) -> Vec<u64> {
+    let f32s = p.wall_pressure.iter().chain(&p.column_top).chain(&p.gauges).chain(&p.wall_force);
+    let lens = [p.wall_pressure.len(), p.column_top.len(), p.gauges.len(), p.wall_force.len()];
+    let bits = f32s.map(|x| x.to_bits() as u64).chain([p.kinetic_energy.to_bits()]);
+    bits.chain(lens.map(|n| n as u64)).collect()
+}
+
+/// After a step whose probes nobody reads, the CPU engine of simulation `$sim` (of core crate
+/// `$core`) holds no wall particle load: the skip of `assert_unread_probes_change_nothing`
+/// happened.
+#[allow(unused_macros)]
+macro_rules! assert_walls_left_out {
+    ($core:ident, $sim:expr) => {{
+        use $core::engine::cpu::CpuEngine;
+        use $core::shared::dim::Vector;
+        use $core::shared::params::KIND_FLUID;
+        let cpu = $sim.backend.as_any().and_then(|b| b.downcast_ref::<CpuEngine>()).expect("the CPU engine");
+        let (acc, kind): (&[Vector], &[u32]) = (cpu.field("acc"), cpu.field("kind"));
+        let walls: Vec<Vector> = acc.iter().zip(kind).filter(|(_, k)| **k != KIND_FLUID).map(|(a, _)| *a).collect();
+        assert!(!walls.is_empty() && walls.iter().all(|a| *a == Vector::ZERO), "wall loads on an unread step");
+    }};
 }

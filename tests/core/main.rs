@@ -3,6 +3,7 @@
 //! against naga, and the GPU passes against their CPU twins on a software adapter.
 
 #[path = "../common/mod.rs"]
+#[macro_use]
 mod common;
 
 mod delta_sph;

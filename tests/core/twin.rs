@@ -280,13 +280,25 @@ fn batched_steps_equal_op_by_op_steps() {
 /// (damped) and the shaking. No GPU needed.
 #[test]
 fn cpu_lanes_equal_the_scalar_twins() {
+    lanes_equal_the_scalar_twins(&[]);
+}
+
+/// As `cpu_lanes_equal_the_scalar_twins` with Monaghan's Π on (α = 0.01, viscous walls): the
+/// defaults have α = 0, where the lanes leave Π out.
+#[test]
+fn cpu_lanes_equal_the_scalar_twins_with_artificial_viscosity() {
+    lanes_equal_the_scalar_twins(&["scheme.alpha_pi=0.01", "scheme.wall_viscosity=1"]);
+}
+
+fn lanes_equal_the_scalar_twins(overrides: &[&str]) {
     use lib::solver::Simulation;
     let (text, steps) = if DIM == 2 {
         (include_str!("../../cases/paper-tank-delta-sph.toml"), 300)
     } else {
         (include_str!("../../cases/paper-tank-3d.toml"), 200)
     };
-    let o = ["particles.spacing=0.05".to_string(), "time.settling=0.1".to_string()];
+    let mut o = vec!["particles.spacing=0.05".to_string(), "time.settling=0.1".to_string()];
+    o.extend(overrides.iter().map(|s| s.to_string()));
     let case = Case::from_text("case", text, &o).unwrap().case;
     let sim = Simulation::cpu(&case);
     let engine = sim.backend.as_any().and_then(|b| b.downcast_ref::<CpuEngine>()).expect("a CPU engine");

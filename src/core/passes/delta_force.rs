@@ -16,8 +16,10 @@
 //! For a wall particle w the same pair terms over its fluid neighbours give the force the fluid
 //! exerts on it, divided by the particle mass: equal and opposite to what the wall does to the
 //! fluid, pair by pair (the wall load probe of `wall_loads`). It is the only reader of the
-//! walls' accelerations, so on a step whose probes nobody reads the CPU leaves the wall
-//! particles' walks out and writes 0 for them (the fluid's bits do not depend on it).
+//! walls' accelerations, so on a step whose probes nobody reads the CPU writes 0 for them and
+//! leaves out the walks of those that would walk alone or head a lane block (a wall lane in a
+//! block headed by fluid walks with it; its sums are dropped). The fluid's bits do not depend on
+//! it.
 
 use super::twin::TwinArgs;
 use super::{Domain, PassDef, entry};

@@ -1,6 +1,6 @@
 //! What the CPU's AVX2 fast paths of the neighbour passes (`delta_force/lanes.rs`,
-//! `wall_pressure/lanes.rs`) share: 8 particles of one row of grid cells in 8 f32 lanes, and the
-//! walk of their neighbour rows. Particles are in cell order, so 8 consecutive ones in at most
+//! `wall_pressure/lanes.rs`) share: up to 8 particles of one row of grid cells in 8 f32 lanes, and
+//! the walk of their neighbour rows. Particles are in cell order, so consecutive ones in at most
 //! two neighbouring cells of a row walk the same rows; in each row a lane's own walk is an index
 //! range within the block's, and a candidate j of the block's range is the lane's when it lies in
 //! that range. Each lane so sees the pairs of its scalar walk in walk order, and the sums keep

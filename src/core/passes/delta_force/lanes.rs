@@ -69,7 +69,7 @@ mod avx2 {
         }
     }
 
-    /// The lanes' particles i0..i0+8 (one register per field) and their sums.
+    /// The lanes' particles from i0 (one register per field) and their sums.
     struct Lanes {
         x: [F; DIM],
         v: [F; DIM],
@@ -143,8 +143,12 @@ mod avx2 {
         neg_rho0_inv_c0_sq: F,
         delta_hc0: F,
         body: [F; DIM],
-        /// α ≠ 0: with α = 0 (the default) Π is +0 for every pair (−0·vᵢⱼ·xᵢⱼ = +0 where
-        /// vᵢⱼ·xᵢⱼ < 0, else 0), so the lanes leave its division out: the same bits.
+        /// α ≠ 0. With α = 0 (the default) the scalar Π is +0 where vᵢⱼ·xᵢⱼ < 0 (−0·vᵢⱼ·xᵢⱼ over
+        /// a positive denominator: the densities are positive once `wall_pressure` has passed)
+        /// and 0 elsewhere, and a ±0 Π cannot change aᵢ (aᵢ − c xᵢⱼ with c = m(pp ± 0)g), so the
+        /// lanes leave its division out: the same bits. Only a non-finite vᵢⱼ·xᵢⱼ (−∞) would
+        /// differ: the scalar Π is then NaN and faults as a non-finite acceleration that step,
+        /// where the lanes fault on the density one step later.
         viscous: bool,
     }
 

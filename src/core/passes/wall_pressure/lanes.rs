@@ -49,7 +49,10 @@ mod avx2 {
         let mut k = 0;
         while k < out.len() {
             let i = i0 + k;
-            match row_block(x.p, x.pos, grid.cell_start, i, i0 + out.len()) {
+            let end = i0 + out.len();
+            // Only a block with a wall particle walks: the cheap test first.
+            let walls_near = x.kind[i..end.min(i + L)].iter().any(|&t| t != KIND_FLUID);
+            match walls_near.then(|| row_block(x.p, x.pos, grid.cell_start, i, end)).flatten() {
                 Some((cells, live)) if live >= 2 && x.kind[i..i + live].iter().any(|&t| t != KIND_FLUID) => {
                     out[k..k + live].copy_from_slice(&block(x, &grid, i, cells, live)[..live]);
                     k += live;
