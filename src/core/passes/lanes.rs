@@ -65,7 +65,7 @@ pub fn row_block(
     let live = stop.min(end).min(i + L) - i;
     let mut cells = [first; L];
     for (l, c) in cells.iter_mut().enumerate() {
-        if i + l.min(live - 1) >= next {
+        if lane_particle(i, l, live) >= next {
             c[0] = first[0] + 1;
         }
     }
