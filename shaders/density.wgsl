@@ -1,4 +1,6 @@
 // Twin of src/core/passes/density.rs: density summation, eq (19), over fluid and wall, self included.
+// The paper's scheme is 2-D (its stress layout: shaders/shared/dim2.wgsl): built in 2-D only.
+#dimensions 2
 #import params
 #import kernel
 #import neighbours

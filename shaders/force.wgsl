@@ -1,5 +1,7 @@
 // Twin of src/core/passes/force.rs: the momentum equation (9) with Monaghan's artificial viscosity
 // (eqs 10–16) entering like a pressure, and the step's body force. Walls get zero.
+// The paper's scheme is 2-D (its stress layout: shaders/shared/dim2.wgsl): built in 2-D only.
+#dimensions 2
 #import params
 #import kernel
 #import neighbours

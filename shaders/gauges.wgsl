@@ -5,8 +5,8 @@
 //     φ(x) = Σ_fluid (m/ρⱼ) W / (1 − Σ_wall (m/ρⱼ) W)
 //
 // (the fluid's share of the part of the support not taken by walls, so that a gauge next to a
-// wall reads the surface as well as one in the middle). The kernel is the scheme's (WENDLAND,
-// set in the pass's defines).
+// wall reads the surface as well as one in the middle). The kernel is the scheme's: WENDLAND, a
+// pipeline-overridable constant each pass of this shader sets (`GAUGES_CUBIC`, `GAUGES_WENDLAND`).
 #import params
 #import kernel
 #import wendland
@@ -18,6 +18,8 @@
 @group(0) @binding(5) var<storage, read> rho: array<f32>;
 @group(0) @binding(6) var<storage, read> gauge_pts: array<Packed>;
 @group(0) @binding(7) var<storage, read_write> eta: array<f32>;
+
+override WENDLAND: bool;
 
 fn gauge_w(r: f32) -> f32 {
     if (WENDLAND) {

@@ -1,6 +1,8 @@
 // Twin of src/core/passes/nearest_pressure.rs: the paper's wall probe into slot S.slot of the batch buffer.
 // probe_walls: one thread per watched wall particle: the eq (23)-smoothed pressure of the
 // nearest fluid particle within the support (ties: lower id), 0 when dry.
+// The paper's scheme is 2-D (its stress layout: shaders/shared/dim2.wgsl): built in 2-D only.
+#dimensions 2
 #import params
 #import kernel
 #import neighbours

@@ -1,6 +1,8 @@
 // Twin of src/core/passes/surface_eos_strain.rs: Shepard sum and free-surface reset (eq 20), equation
 // of state (eq 18, power by multiplication, optional clamp), strain rate (eq 5) and stress
 // (eq 3), packed as (sxx, syy, sxy, p).
+// The paper's scheme is 2-D (its stress layout: shaders/shared/dim2.wgsl): built in 2-D only.
+#dimensions 2
 #import params
 #import kernel
 #import neighbours

@@ -3,11 +3,11 @@
 //   to the point of the wall face in front of it (`#import adami`), as the momentum equation
 //   transmits it (`transmitted_pressure`);
 // - probe_force_partials, probe_force_total: the force the fluid exerts on the wall particles of
-//   each wall group (`GROUPS` groups of `COMPONENTS` sums: in 2-D Fx, Fy; in 3-D Fx, Fy, Fz and
+//   each wall group (`WALL_GROUPS` groups of `WALL_COMPONENTS` sums: in 2-D Fx, Fy; in 3-D Fx, Fy, Fz and
 //   the four moment sums Σ y Fx, Σ x Fy, Σ y Fz, Σ z Fy about the base centre, x and z from the
 //   tank's axis; each product summed on its own, since lavapipe would fuse y Fx − x Fy into one
 //   fma), in a fixed order: REDUCE strided partial sums, then their sum in
-//   order, times m. GROUPS and COMPONENTS come in the pass's defines.
+//   order, times m. WALL_GROUPS and WALL_COMPONENTS come with the dimension's module.
 #import params
 #import adami
 
@@ -21,7 +21,7 @@
 @group(0) @binding(9) var<storage, read_write> wall_force: array<f32>;
 
 const REDUCE: u32 = 256u;
-const SUMS: u32 = GROUPS * COMPONENTS;
+const SUMS: u32 = WALL_GROUPS * WALL_COMPONENTS;
 
 @compute @workgroup_size(WORKGROUP)
 fn probe_faces(@builtin(global_invocation_id) gid: vec3<u32>) {
@@ -90,7 +90,7 @@ fn wall_group(x: Vector) -> u32 {
 
 // Adds one wall particle's acceleration a at x to its group's sums (twin: `add_load`).
 fn add_load(s: ptr<function, array<f32, SUMS>>, x: Vector, a: Vector) {
-    let g = COMPONENTS * wall_group(x);
+    let g = WALL_COMPONENTS * wall_group(x);
     (*s)[g] += a.x;
     (*s)[g + 1u] += a.y;
     if (DIM == 3u) {

@@ -1,5 +1,9 @@
 // The dimension's WGSL for the 2-D build, placed before every shader (twin: src/core/shared/dim.rs).
 const DIM: u32 = 2u;
+// The wall groups of a 2-D tank and the force sums of each (the facade's wall-load layout,
+// `sloshsph_facade::wall_loads`): left, right, floor, roof, baffles; Fx, Fy.
+const WALL_GROUPS: u32 = 5u;
+const WALL_COMPONENTS: u32 = 2u;
 alias Vector = vec2<f32>;
 // A vector as a storage array holds it (unpack/pack: the identity in 2-D).
 alias Packed = vec2<f32>;

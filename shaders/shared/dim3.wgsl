@@ -1,5 +1,9 @@
 // The dimension's WGSL for the 3-D build, placed before every shader (twin: src/core/shared/dim.rs).
 const DIM: u32 = 3u;
+// The wall groups of a 3-D tank and the sums of each (the facade's wall-load layout,
+// `sloshsph_facade::wall_loads`): Fx, Fy, Fz and the four moment sums.
+const WALL_GROUPS: u32 = 8u;
+const WALL_COMPONENTS: u32 = 7u;
 alias Vector = vec3<f32>;
 // A vector as a storage array holds it: three f32 (an array<vec3<f32>> would pad to 16 bytes).
 struct Packed {

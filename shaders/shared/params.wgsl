@@ -74,6 +74,8 @@ struct Step {
 
 const KIND_FLUID: u32 = 0u;
 const KIND_WALL: u32 = 1u;
+// `P.tank_shape` of an upright cylinder (`TankShape::Cylinder as u32`).
+const SHAPE_CYLINDER: u32 = 2u;
 
 // The body force of the step (twin: `StepUniform::body` in src/core/shared/params.rs).
 fn step_body() -> Vector {

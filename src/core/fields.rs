@@ -19,6 +19,16 @@ pub enum Elem {
 }
 
 impl Elem {
+    /// The WGSL type of the element in a storage array.
+    pub const fn wgsl(self) -> &'static str {
+        match self {
+            Elem::U32 => "u32",
+            Elem::F32 => "f32",
+            Elem::Vector => "Packed",
+            Elem::Stress => "Stress",
+        }
+    }
+
     pub const fn bytes(self) -> u64 {
         match self {
             Elem::U32 | Elem::F32 => 4,
@@ -221,6 +231,7 @@ impl Array {
 
 /// A Rust element type of a field.
 pub trait ElemType: Pod + Default + Send + Sync {
+    const ELEM: Elem;
     fn of(a: &Array) -> Option<&Vec<Self>>;
     fn of_mut(a: &mut Array) -> Option<&mut Vec<Self>>;
     fn wrap(v: Vec<Self>) -> Array;
@@ -229,6 +240,7 @@ pub trait ElemType: Pod + Default + Send + Sync {
 macro_rules! elem_type {
     ($t:ty, $variant:ident) => {
         impl ElemType for $t {
+            const ELEM: Elem = Elem::$variant;
             fn of(a: &Array) -> Option<&Vec<Self>> {
                 if let Array::$variant(v) = a { Some(v) } else { None }
             }
@@ -247,7 +259,7 @@ elem_type!(Vector, Vector);
 elem_type!(Stress, Stress);
 
 /// The index of a declared field; an unknown name is a registration error (a pass binding a
-/// resource its scheme does not declare), caught by `tests/shader_layout.rs`.
+/// resource its scheme does not declare), refused by `Recording::check` before an engine runs the recording.
 pub fn index_of(decls: &[FieldDecl], name: &str) -> usize {
     decls.iter().position(|d| d.name == name).unwrap_or_else(|| panic!("no field named {name:?} is declared"))
 }
@@ -293,16 +305,41 @@ impl Arrays {
         *self.get_mut(name) = v;
     }
 
-    /// The spare of a carried field and the swap that makes it current (the gather).
-    pub fn take_spare<T: ElemType>(&mut self, name: &str) -> Vec<T> {
-        let k = index_of(self.decls, name);
-        std::mem::take(T::of_mut(&mut self.spare[k]).expect("element type"))
+    /// The arrays of `places`, each borrowed once (None for a scratch place).
+    pub fn disjoint<const N: usize>(&mut self, places: [Place; N]) -> [Option<&mut Array>; N] {
+        let key = |p: Place| match p {
+            Place::Field(f) => Some((false, index_of(self.decls, f))),
+            Place::Spare(f) => Some((true, index_of(self.decls, f))),
+            Place::Scratch => None,
+        };
+        let keys = places.map(key);
+        let mut out: [Option<&mut Array>; N] = std::array::from_fn(|_| None);
+        let current = self.data.iter_mut().enumerate().map(|(k, a)| ((false, k), a));
+        for (at, a) in current.chain(self.spare.iter_mut().enumerate().map(|(k, a)| ((true, k), a))) {
+            let mut hits = keys.iter().enumerate().filter(|(_, k)| **k == Some(at)).map(|(j, _)| j);
+            if let Some(j) = hits.next() {
+                assert!(hits.next().is_none(), "{:?} is bound twice by one op", places[j]);
+                out[j] = Some(a);
+            }
+        }
+        out
     }
 
-    pub fn put_spare<T: ElemType>(&mut self, name: &str, v: Vec<T>) {
+    /// Makes a carried field's spare (just written by its gather) current, and the old array
+    /// its spare, as the GPU's two buffers of a carried field swap.
+    pub fn swap_spare(&mut self, name: &str) {
         let k = index_of(self.decls, name);
-        self.spare[k] = T::wrap(v);
+        std::mem::swap(&mut self.data[k], &mut self.spare[k]);
     }
+}
+
+/// Where a binding of an op lives on the CPU: a field's array, the other array of a carried
+/// field (a gather's destination), or nowhere (the scan's scratch, which only the GPU has).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Place {
+    Field(&'static str),
+    Spare(&'static str),
+    Scratch,
 }
 
 /// The step state by id: every carried field marked `checkpoint`, in declared order (what a

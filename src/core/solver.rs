@@ -8,6 +8,7 @@ use crate::engine::{ProbeInputs, Start};
 use crate::fields::StepState;
 use crate::schemes::Scheme;
 use crate::setup::Setup;
+use crate::shaders::names;
 use crate::shared::dim::{DIM, Vector, components, vector3};
 use crate::shared::neighbours::{GridFeed, Neighbours};
 use crate::shared::params::{Drive, KIND_FLUID, KIND_WALL, ProbeLayout, SimParams};
@@ -198,14 +199,17 @@ fn plain_snapshot(s: ParticleSnapshot) -> Snapshot {
 
 /// A case of another dimension is refused (the application picks the core by `tank.shape`).
 fn same_dimension(case: &Case) -> Result<(), String> {
-    if case.tank.shape.dim() == DIM {
-        return Ok(());
+    if case.tank.shape.dim() != DIM {
+        return Err(format!(
+            "the tank is {}-D ({}) and this core is {DIM}-D (the application picks the core by tank.shape)",
+            case.tank.shape.dim(),
+            case.tank.shape.name(),
+        ));
     }
-    Err(format!(
-        "the tank is {}-D ({}) and this core is {DIM}-D (the application picks the core by tank.shape)",
-        case.tank.shape.dim(),
-        case.tank.shape.name(),
-    ))
+    if !crate::schemes::ALL.iter().any(|s| s.name == case.scheme.kind.name()) {
+        return Err(format!("the {DIM}-D core has no scheme \"{}\"", case.scheme.kind.name()));
+    }
+    Ok(())
 }
 
 /// What the probes of a case read: the watched wall particles, the face points in front of
@@ -330,12 +334,12 @@ impl SolverCore for Core {
         if n != setup.pos.len() {
             return Err(format!("holds {n} particles, its case sets up {}", setup.pos.len()));
         }
-        let kind: &[u32] = s.get("kind");
+        let kind: &[u32] = s.get(names::KIND);
         if let Some(i) = (0..n).find(|&i| kind[i] != setup.kind[i] || !matches!(kind[i], KIND_FLUID | KIND_WALL)) {
             return Err(format!("particle {i} has kind {}, its case gives {}", kind[i], setup.kind[i]));
         }
         let finite = |f: &str| s.get::<Vector>(f).iter().all(|p| p.is_finite());
-        if !(finite("pos") && finite("vel") && finite("vpred")) {
+        if !(finite(names::POS) && finite(names::VEL) && finite(names::VPRED)) {
             return Err("non-finite particle state".into());
         }
         Ok(())
@@ -363,8 +367,8 @@ impl SolverCore for Core {
         let mut probes = Vec::new();
         sim.compute_batch(1, &mut probes).expect("the initial lattice is inside the grid");
         let cpu = sim.backend.as_any().and_then(|b| b.downcast_ref::<CpuEngine>()).expect("the CPU engine");
-        let pos = cpu.field::<Vector>("pos");
-        let mut grid = GridFeed::new(&sim.params, cpu.field("cell_start"), pos);
+        let pos = cpu.field::<Vector>(names::POS);
+        let mut grid = GridFeed::new(&sim.params, cpu.field(names::CELL_START), pos);
         let mut pairs = 0usize;
         for (i, &x) in pos.iter().enumerate() {
             grid.visit(i, x, |_| pairs += 1);

@@ -8,6 +8,7 @@ use sloshsph2d as lib;
 use sloshsph2d::engine::gpu::pipelines::Pass;
 use sloshsph2d::engine::gpu::scan::GpuScan;
 use sloshsph2d::passes::grid_scan::grid_scan;
+use sloshsph2d::schemes::ono2007;
 use sloshsph2d::shared::dim::vector;
 use sloshsph2d::solver::Simulation;
 

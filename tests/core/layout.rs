@@ -1,16 +1,15 @@
 // The shaders checked without a GPU, in both cores (included by tests/core/shader_layout.rs with
 // `lib` = sloshsph2d, then sloshsph3d): every pass of every scheme of the core composes, parses
-// and validates with naga; the tables the build script generated from each shader agree with
-// naga's own reflection of it; and each binding agrees with the scheme's field it binds — the
-// element type, and no write to an input — so a binding renamed, swapped or retyped in a shader
-// fails here. The parameter structs have the Rust layouts (offsets and sizes).
+// and validates with naga as the engines compose it; each recording's bindings agree with the
+// scheme's fields they bind (element type and size, no write to an input), so a binding swapped
+// or retyped in a shader fails here where the twin's compiler does not see it (a field list is
+// not generated). The parameter structs have the Rust layouts (offsets and sizes).
 
-use lib::fields::{Elem, FieldDecl, Life};
 use lib::passes::PassDef;
-use lib::schemes::recording::Op;
-use lib::shaders::{Space, WgslElem, tables};
+use lib::schemes::recording::{Op, binding_errors};
+use lib::shaders::{Binding, Shader, tables};
 use lib::shared::params::{SimParams, StepUniform};
-use naga::{AddressSpace, Scalar, StorageAccess, TypeInner, VectorSize};
+use naga::TypeInner;
 use std::mem::{offset_of, size_of};
 
 fn module(src: &str) -> naga::Module {
@@ -57,110 +56,12 @@ fn params_and_step_structs_match_rust() {
     assert_eq!(size as usize, size_of::<StepUniform>());
 }
 
-/// A storage binding as naga reflects it: number, name, whether it writes, element type.
-#[derive(Debug, PartialEq)]
-struct Reflected {
-    binding: u32,
-    name: String,
-    writes: bool,
-    elem: Option<Elem>,
-}
-
-/// The element type of a storage array, as a field type (a vector of the dimension, a stress).
-fn elem_of(m: &naga::Module, ty: naga::Handle<naga::Type>) -> Option<Elem> {
-    let TypeInner::Array { base, .. } = m.types[ty].inner else { return None };
-    let dim = lib::shared::dim::DIM as u32;
-    match &m.types[base].inner {
-        TypeInner::Scalar(Scalar::U32) | TypeInner::Atomic(Scalar::U32) => Some(Elem::U32),
-        TypeInner::Scalar(Scalar::F32) => Some(Elem::F32),
-        TypeInner::Vector { size: VectorSize::Bi, scalar: Scalar::F32 } if dim == 2 => Some(Elem::Vector),
-        TypeInner::Vector { size: VectorSize::Quad, scalar: Scalar::F32 } => Some(Elem::Stress),
-        // `Packed` in 3-D: a struct of three f32.
-        TypeInner::Struct { members, span: 12 } if dim == 3 && members.len() == 3 => Some(Elem::Vector),
-        _ => None,
-    }
-}
-
-/// Every storage binding of group 0 of a module, by number.
-fn reflect(m: &naga::Module) -> Vec<Reflected> {
-    let mut v: Vec<Reflected> = m
-        .global_variables
-        .iter()
-        .filter_map(|(_, g)| match (g.space, &g.binding) {
-            (AddressSpace::Storage { access }, Some(b)) if b.group == 0 => Some(Reflected {
-                binding: b.binding,
-                name: g.name.clone().unwrap_or_default(),
-                writes: access.contains(StorageAccess::STORE),
-                elem: elem_of(m, g.ty),
-            }),
-            _ => None,
-        })
-        .collect();
-    v.sort_by_key(|r| r.binding);
-    v
-}
-
-/// What the generated table of a pass says that naga's reflection of its composed WGSL does not.
-fn table_mismatches(def: &PassDef, reflected: &[Reflected]) -> Vec<String> {
-    let table: Vec<(u32, &str, bool)> = def.bindings().map(|b| (b.binding, b.name, b.writes())).collect();
-    let naga: Vec<(u32, &str, bool)> = reflected.iter().map(|r| (r.binding, r.name.as_str(), r.writes)).collect();
-    if table == naga { Vec::new() } else { vec![format!("{}: the table {table:?}, naga {naga:?}", def.name)] }
-}
-
-/// The field type an element of a pass's binding has: the binding's own, or for the generic
-/// `Elem` of the gathers the type the pass's defines alias it to.
-fn wgsl_elem(def: &PassDef, elem: WgslElem) -> Option<Elem> {
-    match elem {
-        WgslElem::U32 | WgslElem::AtomicU32 => Some(Elem::U32),
-        WgslElem::F32 => Some(Elem::F32),
-        WgslElem::Vector | WgslElem::Packed => Some(Elem::Vector),
-        WgslElem::Stress => Some(Elem::Stress),
-        WgslElem::Generic => match def.defines.trim() {
-            "alias Elem = u32;" => Some(Elem::U32),
-            "alias Elem = f32;" => Some(Elem::F32),
-            "alias Elem = Packed;" | "alias Elem = Vector;" => Some(Elem::Vector),
-            _ => None,
-        },
-        WgslElem::Struct => None,
-    }
-}
-
-/// What a recorded op binds that its scheme's fields do not allow: a binding whose element type
-/// (as naga reflects it) is not the field's, or a write to a field set once at the start.
-fn field_mismatches(op: &Op, reflected: &[Reflected], fields: &[FieldDecl]) -> Vec<String> {
-    let def = op.pass().expect("a pass");
-    let mut out = Vec::new();
-    for r in reflected {
-        let Some(b) = def.shader.binding(&r.name) else {
-            out.push(format!("{}: `{}` is not in the generated table", op.label(), r.name));
-            continue;
-        };
-        let Some(field) = op.field_of(b.name) else { continue };
-        let Some(d) = fields.iter().find(|d| d.name == field) else {
-            out.push(format!("{}: `{}` binds {field}, which the scheme does not declare", op.label(), r.name));
-            continue;
-        };
-        let declared = if b.elem == WgslElem::Generic { wgsl_elem(def, b.elem) } else { r.elem };
-        if declared != Some(d.elem) {
-            out.push(format!(
-                "{}: `{}` is an array of {declared:?} in shaders/{}.wgsl, the field {field} is {:?}",
-                op.label(),
-                r.name,
-                def.shader.name,
-                d.elem
-            ));
-        }
-        if r.writes && d.life == Life::Input {
-            out.push(format!("{}: `{}` writes {field}, an input set once at the start", op.label(), r.name));
-        }
-    }
-    out
-}
-
-/// Every op of every scheme of this core: the composed WGSL validates at two workgroup sizes,
-/// the table matches naga, the bindings match the fields, the entry points exist.
+/// Every op of every scheme of this core: the pass composed as the engines compose it (with its
+/// generic element's alias) validates with naga at two workgroup sizes and has the entry points
+/// its table lists. (The tables themselves are naga's reflection, made by the build script:
+/// tests/core/generator.rs checks the generator.)
 #[test]
-fn every_pass_of_every_scheme_validates_and_binds_its_fields_by_type_and_access() {
+fn every_pass_of_every_scheme_composes_and_validates() {
     for scheme in lib::schemes::ALL {
         for op in scheme.recording.ops() {
             let Some(def) = op.pass() else { continue };
@@ -170,9 +71,6 @@ fn every_pass_of_every_scheme_validates_and_binds_its_fields_by_type_and_access(
                     lib::passes::GpuForm::Particle => def.compose(wg).unwrap(),
                 };
                 let m = module(&src);
-                let r = reflect(&m);
-                assert_eq!(table_mismatches(def, &r), Vec::<String>::new(), "{}", scheme.name);
-                assert_eq!(field_mismatches(op, &r, scheme.fields), Vec::<String>::new(), "{}", scheme.name);
                 for e in def.entries {
                     assert!(m.entry_points.iter().any(|ep| ep.name == e.name), "{}: entry point {}", def.name, e.name);
                     assert!(def.shader.entry_points.contains(&e.name), "{}: {} is not in the table", def.name, e.name);
@@ -182,7 +80,8 @@ fn every_pass_of_every_scheme_validates_and_binds_its_fields_by_type_and_access(
     }
 }
 
-/// Each scheme's recording binds only declared fields and gathers each carried field once.
+/// Each scheme's recording binds only declared fields, of their element types and sizes, writes
+/// no input, sets its shaders' overrides and gathers each carried field once.
 #[test]
 fn every_recording_is_consistent_with_its_fields() {
     for scheme in lib::schemes::ALL {
@@ -191,39 +90,26 @@ fn every_recording_is_consistent_with_its_fields() {
 }
 
 /// Two bindings of δ-SPH's force pass swapped in its WGSL — the array it reads the kinds from
-/// now binds the field `rho` and the densities' array binds `kind` (the identifiers exchanged
-/// throughout, so that the shader itself stays valid) — are caught by the field check: each binds
-/// the other's field with the wrong element type. (A swap of two bindings of one type, `p_rho2`
-/// and `vol`, is caught by the twin tests, where the GPU no longer equals the CPU.)
+/// now named `rho` and the densities' array `kind` (the identifiers exchanged throughout, so that
+/// the shader itself stays valid): the table the generator makes of it has the two names
+/// exchanged (it reads names and types from the declarations: tests/core/generator.rs), and the
+/// field check refuses it, each binding the other's field with the wrong element type. (The
+/// twin, which takes `kind` as `&[u32]`, would not compile against it.)
 #[test]
 fn a_swapped_binding_is_caught() {
     let def = &lib::passes::delta_force::PASS;
-    let src = def.compose(64).unwrap();
-    let swap = |s: &str, a: &str, b: &str| {
-        s.split_inclusive(|c: char| !(c.is_alphanumeric() || c == '_'))
-            .map(|t| {
-                let (w, rest) = regex_free_word(t);
-                if w == a { format!("{b}{rest}") } else if w == b { format!("{a}{rest}") } else { t.to_string() }
-            })
-            .collect::<String>()
+    let swap = |b: &Binding| match b.name {
+        "kind" => Binding { name: "rho", ..*b },
+        "rho" => Binding { name: "kind", ..*b },
+        _ => *b,
     };
-    let swapped = swap(&src, "kind", "rho");
-    assert_ne!(src, swapped);
-    let r = reflect(&module(&swapped));
-    let op = lib::schemes::delta_sph::RECORDING
-        .ops()
-        .find(|op| op.pass().is_some_and(|p| p.name == "delta_force"))
-        .expect("δ-SPH records delta_force");
-    let errors = field_mismatches(op, &r, lib::schemes::delta_sph::FIELDS);
+    let bindings: Vec<Binding> = def.shader.bindings.iter().map(swap).collect();
+    let shader = Box::leak(Box::new(Shader { bindings: Box::leak(bindings.into_boxed_slice()), ..*def.shader }));
+    let pass: &'static PassDef = Box::leak(Box::new(PassDef { shader, ..*def }));
+    let errors = binding_errors(&Op::Dispatch(pass), lib::schemes::delta_sph::FIELDS);
     assert_eq!(errors.len(), 2, "{errors:?}");
-    assert!(errors.iter().any(|e| e.contains("`rho` is an array of Some(U32)")), "{errors:?}");
-    assert!(errors.iter().any(|e| e.contains("`kind` is an array of Some(F32)")), "{errors:?}");
-}
-
-/// A token split off at its first non-identifier character: (the identifier, the rest).
-fn regex_free_word(t: &str) -> (&str, &str) {
-    let end = t.find(|c: char| !(c.is_alphanumeric() || c == '_')).unwrap_or(t.len());
-    t.split_at(end)
+    assert!(errors.iter().any(|e| e.contains("`rho` of shaders/delta_force.wgsl is an array of Some(U32)")), "{errors:?}");
+    assert!(errors.iter().any(|e| e.contains("`kind` of shaders/delta_force.wgsl is an array of Some(F32)")), "{errors:?}");
 }
 
 #[test]
@@ -233,6 +119,7 @@ fn an_unknown_import_is_an_error() {
         wgsl: "#import nosuch\n",
         imports: &["nosuch"],
         entry_points: &[],
+        overrides: &[],
         bindings: &[],
     }));
     let bad = PassDef { shader, ..lib::passes::density_step::PASS };
@@ -259,5 +146,4 @@ fn every_shader_has_its_twin_and_a_recording() {
     for s in tables::ALL {
         assert!(recorded.contains(&s.name), "shaders/{}.wgsl is recorded by no scheme", s.name);
     }
-    let _ = Space::Read;
 }

@@ -19,7 +19,7 @@ use lib::passes::flow::kinetic_energy_partials;
 use sloshsph_facade::StepProbes;
 use lib::passes::wall_loads::{SUMS, wall_force_partials};
 use lib::schemes::recording::Op;
-use lib::schemes::{Scheme, delta_sph, ono2007};
+use lib::schemes::Scheme;
 use sloshsph_facade::BackendChoice;
 use std::sync::OnceLock;
 
@@ -59,7 +59,7 @@ impl Lcg {
 type Particles = (SimParams, StepState, ProbeInputs);
 
 /// The schemes of this build: both in 2-D, δ-SPH in 3-D (the paper's scheme is 2-D).
-const SCHEMES: &[Scheme] = if DIM == 2 { &[ono2007::SCHEME, delta_sph::SCHEME] } else { &[delta_sph::SCHEME] };
+const SCHEMES: &[Scheme] = lib::schemes::ALL;
 
 /// `n` particles at random in a box with random velocities (and for δ-SPH densities), every
 /// fifth one a wall particle; probes: 40 watched wall particles, random face points, 3 gauges;

@@ -2,6 +2,7 @@
 //! The CPU engine and the GPU engine both implement it.
 
 use crate::fields::{Array, FieldDecl, StepState};
+use crate::shaders::names;
 use crate::shared::dim::Vector;
 use crate::shared::faults::Fault;
 use crate::shared::params::Drive;
@@ -20,20 +21,23 @@ pub struct ParticleSnapshot {
 
 impl ParticleSnapshot {
     /// From the snapshot fields of a scheme, by id (`pos`, `vpred` as the velocity, `rho`, the
-    /// pressure: `press`, or that of `stress`; `kind`).
+    /// pressure: its other f32 field, `press`, or the p of the paper's packed `stress`; `kind`).
     pub fn from_fields(fields: &[(&'static str, Array)]) -> Self {
         let find = |n: &str| fields.iter().find(|(k, _)| *k == n).map(|(_, a)| a);
         let need = |n: &str| find(n).unwrap_or_else(|| panic!("snapshot field {n}"));
         let (Array::Vector(pos), Array::Vector(vel), Array::F32(rho), Array::U32(kind)) =
-            (need("pos"), need("vpred"), need("rho"), need("kind"))
+            (need(names::POS), need(names::VPRED), need(names::RHO), need(names::KIND))
         else {
             panic!("snapshot fields of unexpected types")
         };
-        let p = match (find("press"), find("stress")) {
-            (Some(Array::F32(p)), _) => p.clone(),
-            (_, Some(Array::Stress(s))) => s.iter().map(|s| s.w).collect(),
-            _ => panic!("a snapshot needs a pressure field"),
-        };
+        let p = fields
+            .iter()
+            .find_map(|(n, a)| match a {
+                Array::F32(p) if *n != names::RHO => Some(p.clone()),
+                Array::Stress(s) => Some(s.iter().map(|s| s.w).collect()),
+                _ => None,
+            })
+            .unwrap_or_else(|| panic!("a snapshot needs a pressure field"));
         ParticleSnapshot { pos: pos.clone(), vel: vel.clone(), rho: rho.clone(), p, kind: kind.clone() }
     }
 }

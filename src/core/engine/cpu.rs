@@ -5,9 +5,11 @@
 use super::Start;
 use super::backend::{Backend, BatchFailure, ParticleSnapshot, snapshot_fields};
 use crate::fields::{Array, Arrays, ElemType, Sizes, StepState};
-use crate::passes::twin::{BoundArrays, TwinArgs};
+use crate::passes::Binds;
+use crate::passes::twin::TwinArgs;
 use crate::schemes::Scheme;
 use crate::schemes::recording::Op;
+use crate::shaders::names;
 use crate::shared::dim::Vector;
 use crate::shared::faults::Fault;
 use crate::shared::neighbours::NeighbourLists;
@@ -67,8 +69,8 @@ impl CpuEngine {
         for (name, a) in &state.fields {
             *arrays.array_mut(name) = a.clone();
         }
-        arrays.put("id", (0..n as u32).collect::<Vec<u32>>());
-        arrays.put("index_of_id", (0..n as u32).collect::<Vec<u32>>());
+        arrays.put(names::ID, (0..n as u32).collect::<Vec<u32>>());
+        arrays.put(names::INDEX_OF_ID, (0..n as u32).collect::<Vec<u32>>());
         for (name, a) in inputs.arrays(&scheme) {
             *arrays.array_mut(name) = a;
         }
@@ -86,6 +88,7 @@ impl CpuEngine {
     }
 
     /// The paper's scheme on bare particles (id order), no probes: for tests and diagnostics.
+    #[cfg(feature = "dim2")]
     pub fn from_particles(params: SimParams, pos: Vec<Vector>, vel: Vec<Vector>, kind: Vec<u32>) -> Self {
         let scheme = crate::schemes::ono2007::SCHEME;
         let rho = vec![params.rho0; pos.len()];
@@ -126,12 +129,15 @@ impl CpuEngine {
                     let mut args = TwinArgs {
                         params: &self.params,
                         step,
-                        arrays: BoundArrays::new(&mut self.arrays, pass, op.slots()),
                         lists: (self.mode == CpuMode::Listed).then_some(&mut self.lists),
                         probes,
                         probes_read: !drive.skip_probes,
                     };
-                    (pass.twin)(&mut args)?;
+                    (pass.twin)(&mut self.arrays, &Binds { pass, slots: op.slots() }, &mut args)?;
+                    // A gather wrote each slot's other array: it becomes the field's own.
+                    for f in op.slots() {
+                        self.arrays.swap_spare(f);
+                    }
                 }
             }
             if let (Some(t), Some(timers), Some(pass)) = (t0, self.timers.as_mut(), op.pass()) {
@@ -181,7 +187,7 @@ impl CpuEngine {
 
     /// A field in id order.
     pub fn by_id(&self, name: &str) -> Array {
-        self.arrays.array(name).by_id(self.arrays.get::<u32>("id"))
+        self.arrays.array(name).by_id(self.arrays.get::<u32>(names::ID))
     }
 
     /// A field in cell order (as computed).

@@ -7,6 +7,7 @@ pub mod gpu;
 
 use crate::fields::{Array, StepState};
 use crate::schemes::Scheme;
+use crate::shaders::names;
 use crate::shared::dim::Vector;
 use crate::shared::params::SimParams;
 
@@ -36,9 +37,10 @@ impl ProbeInputs {
     /// The inputs as named arrays, each kept only if the scheme declares a field of that name.
     pub fn arrays(&self, scheme: &Scheme) -> Vec<(&'static str, Array)> {
         let all = [
-            ("watched", Array::U32(self.watched.clone())),
-            ("face_pts", Array::Vector(self.face_pts.clone())),
-            ("gauge_pts", Array::Vector(self.gauge_pts.clone())),
+            #[cfg(feature = "dim2")]
+            (names::WATCHED, Array::U32(self.watched.clone())),
+            (names::FACE_PTS, Array::Vector(self.face_pts.clone())),
+            (names::GAUGE_PTS, Array::Vector(self.gauge_pts.clone())),
         ];
         all.into_iter().filter(|(n, _)| scheme.fields.iter().any(|d| d.name == *n)).collect()
     }

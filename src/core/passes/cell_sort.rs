@@ -3,15 +3,14 @@
 
 use super::twin::TwinArgs;
 use super::{Domain, PassDef, entry};
-use crate::shaders::tables;
+use crate::shaders::tables::{self, cell_sort::Bindings};
 use crate::shared::faults::Fault;
 
-pub const PASS: PassDef = PassDef::of(&tables::CELL_SORT, &[entry("cell_sort", Domain::Cells)], twin);
+pub const PASS: PassDef =
+    PassDef::of(&tables::CELL_SORT, &[entry("cell_sort", Domain::Cells)], twin_of!(cell_sort, twin));
 
-fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
-    let mut sorted = a.arrays.take::<u32>("sorted");
-    cell_sort(a.arrays.get("cell_start"), a.arrays.get("id"), &mut sorted);
-    a.arrays.put("sorted", sorted);
+fn twin(b: Bindings, _: &mut TwinArgs) -> Result<(), Fault> {
+    cell_sort(b.cell_start, b.id, b.sorted);
     Ok(())
 }
 

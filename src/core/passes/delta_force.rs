@@ -23,7 +23,7 @@
 
 use super::twin::TwinArgs;
 use super::{Domain, PassDef, entry};
-use crate::shaders::tables;
+use crate::shaders::tables::{self, delta_force::Bindings};
 use crate::shared::dim::{Vector, dot};
 use crate::shared::faults::{self, Fault};
 use crate::shared::neighbours::{GridFeed, Neighbours, for_each_particle2};
@@ -32,7 +32,8 @@ use crate::shared::wendland::Wendland;
 
 mod lanes;
 
-pub const PASS: PassDef = PassDef::of(&tables::DELTA_FORCE, &[entry("delta_force", Domain::Particles)], twin);
+pub const PASS: PassDef =
+    PassDef::of(&tables::DELTA_FORCE, &[entry("delta_force", Domain::Particles)], twin_of!(delta_force, twin));
 
 #[derive(Clone, Copy)]
 struct Inputs<'a> {
@@ -49,33 +50,28 @@ struct Inputs<'a> {
     wall_loads: bool,
 }
 
-fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
-    let mut acc = a.arrays.take::<Vector>("acc");
-    let mut drho = a.arrays.take::<f32>("drho");
-    let arr = &a.arrays;
+fn twin(b: Bindings, a: &mut TwinArgs) -> Result<(), Fault> {
+    let (acc, drho) = (b.acc, b.drho);
     let x = Inputs {
         p: a.params,
-        pos: arr.get("pos"),
-        vpred: arr.get("vpred"),
-        kind: arr.get("kind"),
-        rho: arr.get("rho"),
-        p_rho2: arr.get("p_rho2"),
-        vol: arr.get("vol"),
+        pos: b.pos,
+        vpred: b.vpred,
+        kind: b.kind,
+        rho: b.rho,
+        p_rho2: b.p_rho2,
+        vol: b.vol,
         body: a.step.body(),
         damping: a.step.damping,
         wall_loads: a.probes_read,
     };
-    let grid = GridFeed::<Wendland>::with_kernel(x.p, arr.get("cell_start"), x.pos);
+    let grid = GridFeed::<Wendland>::with_kernel(x.p, b.cell_start, x.pos);
     if a.lists.is_some() {
         // The CPU's fast path (listed mode): the same bits, several particles at a time.
-        lanes::run(&x, grid, &mut acc, &mut drho);
+        lanes::run(&x, grid, acc, drho);
     } else {
-        for_each_particle2(&mut acc, &mut drho, grid, |i, near| particle(&x, near, i));
+        for_each_particle2(acc, drho, grid, |i, near| particle(&x, near, i));
     }
-    let fault = faults::acceleration_fault(arr.get("id"), x.kind, &acc);
-    a.arrays.put("acc", acc);
-    a.arrays.put("drho", drho);
-    fault.map_or(Ok(()), Err)
+    faults::acceleration_fault(b.id, x.kind, acc).map_or(Ok(()), Err)
 }
 
 /// Monaghan's Π of an approaching pair (twin of `viscosity_pi`).

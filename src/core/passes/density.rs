@@ -3,21 +3,21 @@
 
 use super::twin::TwinArgs;
 use super::{Domain, PassDef, entry};
-use crate::shaders::tables;
+use crate::shaders::tables::{self, density::Bindings};
 use crate::shared::dim::Vector;
 use crate::shared::faults::Fault;
 use crate::shared::neighbours::{BLOCK, GridFeed, ListRecorder, Neighbours, for_each_particle};
 use crate::shared::params::SimParams;
 use rayon::prelude::*;
 
-pub const PASS: PassDef = PassDef::of(&tables::DENSITY, &[entry("density", Domain::Particles)], twin);
+pub const PASS: PassDef =
+    PassDef::of(&tables::DENSITY, &[entry("density", Domain::Particles)], twin_of!(density, twin));
 
-fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
-    let mut rho_sum = a.arrays.take::<f32>("rho_sum");
-    let pos: &[Vector] = a.arrays.get("pos");
-    let grid = GridFeed::new(a.params, a.arrays.get("cell_start"), pos);
+fn twin(b: Bindings, a: &mut TwinArgs) -> Result<(), Fault> {
+    let (rho_sum, pos) = (b.rho_sum, b.pos);
+    let grid = GridFeed::new(a.params, b.cell_start, pos);
     match a.lists.as_deref_mut() {
-        None => for_each_particle(&mut rho_sum, grid, |i, near| density_at(a.params, near, i, pos[i])),
+        None => for_each_particle(rho_sum, grid, |i, near| density_at(a.params, near, i, pos[i])),
         Some(lists) => {
             // The fast path: the same walk, recording the neighbour lists the later passes replay.
             let blocks = lists.reset(rho_sum.len());
@@ -32,7 +32,6 @@ fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
             lists.fresh = true;
         }
     }
-    a.arrays.put("rho_sum", rho_sum);
     Ok(())
 }
 

@@ -6,16 +6,16 @@
 
 use super::twin::TwinArgs;
 use super::{Domain, PassDef, entry};
-use crate::shaders::tables;
+use crate::shaders::tables::{self, density_step::Bindings};
 use crate::shared::faults::Fault;
 use crate::shared::params::KIND_FLUID;
 use rayon::prelude::*;
 
-pub const PASS: PassDef = PassDef::of(&tables::DENSITY_STEP, &[entry("density_step", Domain::Particles)], twin);
+pub const PASS: PassDef =
+    PassDef::of(&tables::DENSITY_STEP, &[entry("density_step", Domain::Particles)], twin_of!(density_step, twin));
 
-fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
-    let mut rho = a.arrays.take::<f32>("rho");
-    let (kind, drho): (&[u32], &[f32]) = (a.arrays.get("kind"), a.arrays.get("drho"));
+fn twin(b: Bindings, a: &mut TwinArgs) -> Result<(), Fault> {
+    let (rho, kind, drho) = (b.rho, b.kind, b.drho);
     let (dt, clamp, rho0) = (a.params.dt, a.params.clamp_negative != 0, a.params.rho0);
     rho.par_iter_mut().zip(kind).zip(drho).for_each(|((r, &k), &rate)| {
         if k == KIND_FLUID {
@@ -23,6 +23,5 @@ fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
             *r = if clamp { next.max(rho0) } else { next };
         }
     });
-    a.arrays.put("rho", rho);
     Ok(())
 }

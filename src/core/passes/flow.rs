@@ -8,7 +8,7 @@
 use super::twin::TwinArgs;
 use super::{Domain, PassDef, entry};
 use crate::fields::REDUCE;
-use crate::shaders::tables;
+use crate::shaders::tables::{self, flow::Bindings};
 use crate::shared::dim::{Vector, z_of};
 use crate::shared::faults::Fault;
 use crate::shared::params::{KIND_FLUID, SimParams};
@@ -20,14 +20,12 @@ pub const PASS: PassDef = PassDef::of(
         entry("probe_energy_partials", Domain::Reduce),
         entry("probe_energy_total", Domain::Single),
     ],
-    twin,
+    twin_of!(flow, twin),
 );
 
-fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
-    let r = &a.arrays;
-    let (pos, vpred, kind) = (r.get("pos"), r.get("vpred"), r.get("kind"));
-    column_tops(a.params, pos, kind, &mut a.probes.column_top);
-    a.probes.kinetic_energy = kinetic_energy(a.params, vpred, kind) as f64;
+fn twin(b: Bindings, a: &mut TwinArgs) -> Result<(), Fault> {
+    column_tops(a.params, b.pos, b.kind, &mut a.probes.column_top);
+    a.probes.kinetic_energy = kinetic_energy(a.params, b.vpred, b.kind) as f64;
     Ok(())
 }
 

@@ -9,13 +9,13 @@
 
 use super::twin::TwinArgs;
 use super::{Domain, PassDef, entry};
-use crate::shaders::tables;
+use crate::shaders::tables::{self, force::Bindings};
 use crate::shared::dim::{Stress, Vector, vector};
 use crate::shared::faults::{self, Fault};
 use crate::shared::neighbours::{GridFeed, ListFeed, NeighbourLists, Neighbours, for_each_particle};
 use crate::shared::params::{KIND_WALL, SimParams};
 
-pub const PASS: PassDef = PassDef::of(&tables::FORCE, &[entry("force", Domain::Particles)], twin);
+pub const PASS: PassDef = PassDef::of(&tables::FORCE, &[entry("force", Domain::Particles)], twin_of!(force, twin));
 
 /// The inputs of the pass.
 #[derive(Clone, Copy)]
@@ -29,27 +29,22 @@ struct Inputs<'a> {
     body: Vector,
 }
 
-fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
-    let mut acc = a.arrays.take::<Vector>("acc");
-    let arr = &a.arrays;
+fn twin(b: Bindings, a: &mut TwinArgs) -> Result<(), Fault> {
+    let acc = b.acc;
     let x = Inputs {
         p: a.params,
-        pos: arr.get("pos"),
-        vpred: arr.get("vpred"),
-        kind: arr.get("kind"),
-        rho: arr.get("rho"),
-        stress: arr.get("stress"),
+        pos: b.pos,
+        vpred: b.vpred,
+        kind: b.kind,
+        rho: b.rho,
+        stress: b.stress,
         body: vector(a.step.body_x, a.step.body_y),
     };
     match NeighbourLists::if_fresh(a.lists.as_deref_mut()).map(|l| &*l) {
-        None => {
-            for_each_particle(&mut acc, GridFeed::new(x.p, arr.get("cell_start"), x.pos), |i, n| particle(&x, n, i))
-        }
-        Some(lists) => for_each_particle(&mut acc, ListFeed { lists, pos: x.pos }, |i, n| particle(&x, n, i)),
+        None => for_each_particle(acc, GridFeed::new(x.p, b.cell_start, x.pos), |i, n| particle(&x, n, i)),
+        Some(lists) => for_each_particle(acc, ListFeed { lists, pos: x.pos }, |i, n| particle(&x, n, i)),
     }
-    let fault = faults::acceleration_fault(arr.get("id"), x.kind, &acc);
-    a.arrays.put("acc", acc);
-    fault.map_or(Ok(()), Err)
+    faults::acceleration_fault(b.id, x.kind, acc).map_or(Ok(()), Err)
 }
 
 #[inline(always)]

@@ -2,33 +2,38 @@
 //! is a contiguous range of every array. A scheme gathers each of its carried fields once a step
 //! (`Op::Gather`): one field at a time here, three vectors at a time (`gather3`), the ids with
 //! their index (`gather_id`), so the number of carried fields is not bounded by the storage
-//! buffers a pass may bind.
+//! buffers a pass may bind. The engine then makes the written buffer the field's own.
 
 use super::twin::TwinArgs;
 use super::{Domain, GpuForm, PassDef, entry};
 use crate::fields::ElemType;
-use crate::shaders::tables;
+use crate::shaders::tables::{self, gather::Bindings};
 use crate::shared::faults::Fault;
 use rayon::prelude::*;
 
 const ENTRIES: &[super::Entry] = &[entry("gather", Domain::Particles)];
 
-/// A gather of one field of the element type `defines` names.
-const fn single(name: &'static str, defines: &'static str, twin: super::Twin) -> PassDef {
-    PassDef { name, shader: &tables::GATHER, defines, entries: ENTRIES, form: GpuForm::Particle, twin }
+/// A gather of one field of the element type T.
+const fn single<T: ElemType>(name: &'static str) -> PassDef {
+    PassDef {
+        name,
+        shader: &tables::GATHER,
+        generic: Some(T::ELEM),
+        overrides: &[],
+        entries: ENTRIES,
+        form: GpuForm::Particle,
+        twin: twin_of!(gather, twin::<T>),
+    }
 }
 
 /// The gather of a u32 field (kinds).
-pub const GATHER_U32: PassDef = single("gather_u32", "alias Elem = u32;\n", twin::<u32>);
+pub const GATHER_U32: PassDef = single::<u32>("gather_u32");
 
 /// The gather of a f32 field (a carried density).
-pub const GATHER_F32: PassDef = single("gather_f32", "alias Elem = f32;\n", twin::<f32>);
+pub const GATHER_F32: PassDef = single::<f32>("gather_f32");
 
-/// Gathers every slot of the op (the twin of `gather.wgsl` and of `gather3.wgsl`).
-pub fn twin<T: ElemType>(a: &mut TwinArgs) -> Result<(), Fault> {
-    for k in 0..a.arrays.slots() {
-        a.arrays.gather_slot::<T>(k, gather);
-    }
+fn twin<T: ElemType>(b: Bindings<T>, _: &mut TwinArgs) -> Result<(), Fault> {
+    gather(b.sorted, b.src, b.dst);
     Ok(())
 }
 

@@ -2,20 +2,20 @@
 //! now sits (`index_of_id`).
 
 use super::twin::TwinArgs;
-use super::{Domain, PassDef, entry, gather};
-use crate::shaders::tables;
+use super::{Domain, PassDef, entry, gather::gather};
+use crate::shaders::tables::{self, gather_id::Bindings};
 use crate::shared::faults::Fault;
 
 /// The gather of the ids.
-pub const GATHER_ID: PassDef =
-    PassDef { name: "gather_id", ..PassDef::of(&tables::GATHER_ID, &[entry("gather_id", Domain::Particles)], twin) };
+pub const GATHER_ID: PassDef = PassDef {
+    name: "gather_id",
+    ..PassDef::of(&tables::GATHER_ID, &[entry("gather_id", Domain::Particles)], twin_of!(gather_id, twin))
+};
 
-fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
-    gather::twin::<u32>(a)?;
-    let mut index = a.arrays.take::<u32>("index_of_id");
-    for (k, &i) in a.arrays.get::<u32>("dst").iter().enumerate() {
-        index[i as usize] = k as u32;
+fn twin(b: Bindings, _: &mut TwinArgs) -> Result<(), Fault> {
+    gather(b.sorted, b.src, b.dst);
+    for (k, &i) in b.dst.iter().enumerate() {
+        b.index_of_id[i as usize] = k as u32;
     }
-    a.arrays.put("index_of_id", index);
     Ok(())
 }

@@ -11,7 +11,7 @@
 
 use super::twin::TwinArgs;
 use super::{Domain, GpuForm, PassDef, Twin, entry};
-use crate::shaders::tables;
+use crate::shaders::tables::{self, gauges::Bindings};
 use crate::shared::dim::{Vector, vector3, z_of};
 use crate::shared::faults::Fault;
 use crate::shared::kernel::{CubicSpline, Kernel};
@@ -21,21 +21,22 @@ use crate::shared::wendland::Wendland;
 use rayon::prelude::*;
 
 /// The gauges with the cubic spline (the paper's scheme).
-pub const GAUGES_CUBIC: PassDef = gauges("gauges_cubic", "const WENDLAND: bool = false;\n", twin::<CubicSpline>);
+pub const GAUGES_CUBIC: PassDef = gauges("gauges_cubic", &[("WENDLAND", 0.0)], twin_of!(gauges, twin::<CubicSpline>));
 /// The gauges with the Wendland kernel (δ-SPH).
-pub const GAUGES_WENDLAND: PassDef = gauges("gauges_wendland", "const WENDLAND: bool = true;\n", twin::<Wendland>);
+pub const GAUGES_WENDLAND: PassDef =
+    gauges("gauges_wendland", &[("WENDLAND", 1.0)], twin_of!(gauges, twin::<Wendland>));
 
 const ENTRIES: &[super::Entry] = &[entry("probe_gauges", Domain::Gauges)];
 
-const fn gauges(name: &'static str, defines: &'static str, twin: Twin) -> PassDef {
-    PassDef { name, shader: &tables::GAUGES, defines, entries: ENTRIES, form: GpuForm::Particle, twin }
+/// A pass of the gauges' shader with its kernel: `overrides` sets the shader's WENDLAND.
+const fn gauges(name: &'static str, overrides: &'static [(&'static str, f64)], twin: Twin) -> PassDef {
+    PassDef { name, shader: &tables::GAUGES, generic: None, overrides, entries: ENTRIES, form: GpuForm::Particle, twin }
 }
 
-fn twin<K: Kernel>(a: &mut TwinArgs) -> Result<(), Fault> {
-    let r = &a.arrays;
-    let grid = GridFeed::<K>::with_kernel(a.params, r.get("cell_start"), r.get("pos"));
-    let (kind, rho, pts): (&[u32], &[f32], &[Vector]) = (r.get("kind"), r.get("rho"), r.get("gauge_pts"));
-    a.probes.gauges = pts.par_iter().map(|&g| surface_at(a.params, grid, kind, rho, g)).collect();
+fn twin<K: Kernel>(b: Bindings, a: &mut TwinArgs) -> Result<(), Fault> {
+    let grid = GridFeed::<K>::with_kernel(a.params, b.cell_start, b.pos);
+    let (kind, rho) = (b.kind, b.rho);
+    a.probes.gauges = b.gauge_pts.par_iter().map(|&g| surface_at(a.params, grid, kind, rho, g)).collect();
     Ok(())
 }
 

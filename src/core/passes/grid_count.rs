@@ -2,21 +2,17 @@
 
 use super::twin::TwinArgs;
 use super::{Domain, PassDef, entry};
-use crate::shaders::tables;
+use crate::shaders::tables::{self, grid_count::Bindings};
 use crate::shared::cells::{cell_coords, cell_index};
 use crate::shared::dim::Vector;
 use crate::shared::faults::Fault;
 use crate::shared::params::SimParams;
 
-pub const PASS: PassDef = PassDef::of(&tables::GRID_COUNT, &[entry("grid_count", Domain::Particles)], twin);
+pub const PASS: PassDef =
+    PassDef::of(&tables::GRID_COUNT, &[entry("grid_count", Domain::Particles)], twin_of!(grid_count, twin));
 
-fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
-    let mut cell = a.arrays.take::<u32>("cell");
-    let mut count = a.arrays.take::<u32>("cell_count");
-    let r = grid_count(a.params, a.arrays.get("pos"), a.arrays.get("id"), &mut cell, &mut count);
-    a.arrays.put("cell", cell);
-    a.arrays.put("cell_count", count);
-    r
+fn twin(b: Bindings, a: &mut TwinArgs) -> Result<(), Fault> {
+    grid_count(a.params, b.pos, b.id, b.cell, b.cell_count)
 }
 
 /// Writes `cell[i]` for every particle and adds it to `count` (zeroed before, by the step's

@@ -3,19 +3,22 @@
 
 use super::twin::TwinArgs;
 use super::{Domain, GpuForm, PassDef, entry};
-use crate::shaders::tables;
+use crate::shaders::names::{CELL_COUNT, CELL_START};
+use crate::shaders::tables::{self, grid_scan::Bindings};
 use crate::shared::faults::Fault;
 
 /// The scan of the cell histogram `cell_count` into the cell starts `cell_start`.
 pub const PASS: PassDef = PassDef {
-    form: GpuForm::Scan { input: "cell_count", output: "cell_start" },
-    ..PassDef::of(&tables::GRID_SCAN, &[entry("scan_blocks", Domain::Cells), entry("add_offsets", Domain::Cells)], twin)
+    form: GpuForm::Scan { input: CELL_COUNT, output: CELL_START },
+    ..PassDef::of(
+        &tables::GRID_SCAN,
+        &[entry("scan_blocks", Domain::Cells), entry("add_offsets", Domain::Cells)],
+        twin_of!(grid_scan, twin),
+    )
 };
 
-fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
-    let mut start = a.arrays.take::<u32>("scan_out");
-    grid_scan(a.arrays.get("scan_in"), &mut start);
-    a.arrays.put("scan_out", start);
+fn twin(b: Bindings, _: &mut TwinArgs) -> Result<(), Fault> {
+    grid_scan(b.scan_in, b.scan_out);
     Ok(())
 }
 

@@ -6,17 +6,14 @@
 
 use super::twin::TwinArgs;
 use super::{Domain, PassDef, entry};
-use crate::shaders::tables;
+use crate::shaders::tables::{self, grid_scatter::Bindings};
 use crate::shared::faults::Fault;
 
-pub const PASS: PassDef = PassDef::of(&tables::GRID_SCATTER, &[entry("grid_scatter", Domain::Particles)], twin);
+pub const PASS: PassDef =
+    PassDef::of(&tables::GRID_SCATTER, &[entry("grid_scatter", Domain::Particles)], twin_of!(grid_scatter, twin));
 
-fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
-    let mut cursor = a.arrays.take::<u32>("cursor");
-    let mut sorted = a.arrays.take::<u32>("sorted");
-    grid_scatter(a.arrays.get("cell"), a.arrays.get("cell_start"), &mut cursor, &mut sorted);
-    a.arrays.put("cursor", cursor);
-    a.arrays.put("sorted", sorted);
+fn twin(b: Bindings, _: &mut TwinArgs) -> Result<(), Fault> {
+    grid_scatter(b.cell, b.cell_start, b.cursor, b.sorted);
     Ok(())
 }
 

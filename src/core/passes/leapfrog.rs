@@ -8,23 +8,18 @@
 
 use super::twin::TwinArgs;
 use super::{Domain, PassDef, entry};
-use crate::shaders::tables;
+use crate::shaders::tables::{self, leapfrog::Bindings};
 use crate::shared::dim::Vector;
 use crate::shared::faults::Fault;
 use crate::shared::params::{KIND_WALL, SimParams};
 use rayon::prelude::*;
 
-pub const PASS: PassDef = PassDef::of(&tables::LEAPFROG, &[entry("leapfrog", Domain::Particles)], twin);
+pub const PASS: PassDef =
+    PassDef::of(&tables::LEAPFROG, &[entry("leapfrog", Domain::Particles)], twin_of!(leapfrog, twin));
 
-fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
-    let mut pos = a.arrays.take::<Vector>("pos");
-    let mut vel = a.arrays.take::<Vector>("vel");
-    let mut vpred = a.arrays.take::<Vector>("vpred");
+fn twin(b: Bindings, a: &mut TwinArgs) -> Result<(), Fault> {
     let first = a.step.first_step != 0;
-    leapfrog(a.params, first, a.arrays.get("kind"), a.arrays.get("acc"), &mut pos, &mut vel, &mut vpred);
-    a.arrays.put("pos", pos);
-    a.arrays.put("vel", vel);
-    a.arrays.put("vpred", vpred);
+    leapfrog(a.params, first, b.kind, b.acc, b.pos, b.vel, b.vpred);
     Ok(())
 }
 

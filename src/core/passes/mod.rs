@@ -2,19 +2,36 @@
 //! bindings: `crate::shaders`), the domain each entry point is dispatched over, and its CPU twin,
 //! the Rust function in `src/core/passes/<shader name>.rs` with the same loop order and
 //! arithmetic order. There is no list of passes besides the schemes' recordings: the registry is
-//! what they record (`crate::schemes::registry`).
+//! what they record (`crate::schemes::registry`). The paper's scheme's passes (density,
+//! surface_eos_strain, force, nearest_pressure) are 2-D, and so are their shaders
+//! (`#dimensions 2`): the 3-D build has neither.
 //!
-//! The GPU engine binds each binding to the field of its name (`fields`, declared per scheme;
-//! a gather's `srcK`/`dstK` and the scan's `scan_in`/`scan_out` to the fields the op or the pass
-//! names); the CPU twin reaches the same fields through `TwinArgs::arrays`, which refuses a name
-//! the shader does not bind and a write to a binding it only reads. How to add a pass:
-//! docs/passes.md.
+//! Both engines bind each binding to the field of its name (`fields`, declared per scheme; a
+//! gather's `srcK`/`dstK` to the field of its slot K and that field's other buffer, the scan's
+//! `scan_in`/`scan_out` to the fields the pass names: `PassDef::place`). The CPU twin takes the
+//! fields as the struct the build script generates from its shader (`tables::NAME::Bindings`),
+//! so that what the twin reads and writes is checked against the shader by the compiler. How to
+//! add a pass: docs/passes.md.
+
+/// `twin_of!(shader, f)`: the `Twin` that binds an op's fields as `shaders/<shader>.wgsl` declares
+/// them (`tables::<shader>::Bindings`) and calls `f(bindings, args)`.
+macro_rules! twin_of {
+    ($shader:ident, $f:expr) => {
+        |arrays, at, args| {
+            use crate::shaders::tables::$shader::{Bindings, SHADER};
+            assert_eq!(at.pass.shader.name, SHADER.name, "pass {}: its twin binds another shader", at.pass.name);
+            $f(Bindings::bind(arrays, &|b| at.pass.place(b, at.slots)), args)
+        }
+    };
+}
 
 pub mod cell_sort;
 pub mod delta_force;
+#[cfg(feature = "dim2")]
 pub mod density;
 pub mod density_step;
 pub mod flow;
+#[cfg(feature = "dim2")]
 pub mod force;
 pub mod gather;
 pub mod gather3;
@@ -26,13 +43,16 @@ pub mod grid_scatter;
 #[cfg(target_arch = "x86_64")]
 pub(crate) mod lanes;
 pub mod leapfrog;
+#[cfg(feature = "dim2")]
 pub mod nearest_pressure;
+#[cfg(feature = "dim2")]
 pub mod surface_eos_strain;
 pub mod twin;
 pub mod wall_loads;
 pub mod wall_pressure;
 
-use crate::shaders::{Binding, Shader};
+use crate::fields::{Arrays, Elem, Place};
+use crate::shaders::{Binding, Role, Shader};
 use twin::TwinArgs;
 
 /// The domain an entry point is dispatched over: one invocation per element.
@@ -72,17 +92,29 @@ pub enum GpuForm {
     Scan { input: &'static str, output: &'static str },
 }
 
-/// The CPU twin of a pass: runs it on the CPU engine's fields. A fault stops the step (the GPU
-/// records it in the `faults` words and the engine reads them after the batch).
-pub type Twin = fn(&mut TwinArgs) -> Result<(), crate::shared::faults::Fault>;
+/// The CPU twin of a pass: runs it on the CPU engine's fields as one op of a recording binds
+/// them. A fault stops the step (the GPU records it in the `faults` words and the engine reads
+/// them after the batch). Written with `twin_of!`, which binds the fields as the shader declares
+/// them.
+pub type Twin = fn(&mut Arrays, &Binds, &mut TwinArgs) -> Result<(), crate::shared::faults::Fault>;
+
+/// A pass as one op of a recording binds it: the pass, and the fields of a gather's slots
+/// (empty for a dispatch).
+pub struct Binds {
+    pub pass: &'static PassDef,
+    pub slots: &'static [&'static str],
+}
 
 /// A pass, declared once.
 pub struct PassDef {
     /// The pass's name (profiles, messages): its shader's, or a variant of it (the gathers).
     pub name: &'static str,
     pub shader: &'static Shader,
-    /// WGSL placed before the imports (the element type of a generic pass such as `gather`).
-    pub defines: &'static str,
+    /// The field type the shader's generic `Elem` stands for (the gathers), placed before the
+    /// imports as `alias Elem = …;`.
+    pub generic: Option<Elem>,
+    /// The values of the shader's pipeline-overridable constants (`override NAME: T;`).
+    pub overrides: &'static [(&'static str, f64)],
     pub entries: &'static [Entry],
     pub form: GpuForm,
     pub twin: Twin,
@@ -97,7 +129,7 @@ impl std::fmt::Debug for PassDef {
 impl PassDef {
     /// A pass of one shader, named after it.
     pub const fn of(shader: &'static Shader, entries: &'static [Entry], twin: Twin) -> Self {
-        PassDef { name: shader.name, shader, defines: "", entries, form: GpuForm::Particle, twin }
+        PassDef { name: shader.name, shader, generic: None, overrides: &[], entries, form: GpuForm::Particle, twin }
     }
 
     /// The storage bindings of its shader, by binding number.
@@ -107,34 +139,22 @@ impl PassDef {
 
     /// The full WGSL of the pass for a workgroup size.
     pub fn compose(&self, workgroup: u32) -> Result<String, String> {
-        crate::shaders::compose(self.shader, self.defines, workgroup)
+        let defines = self.generic.map_or_else(String::new, |e| format!("alias Elem = {};\n", e.wgsl()));
+        crate::shaders::compose(self.shader, &defines, workgroup)
     }
 
-    /// The field a binding of this pass is bound to, given the fields of a gather's slots
-    /// (empty for other ops), unless it is the scan's scratch: the binding's own name; a gather
-    /// slot's field for `srcK`/`dstK`; for the scan the fields its form names.
-    pub fn field_of(&self, binding: &'static str, slots: &[&'static str]) -> Option<&'static str> {
-        match (self.form, binding) {
-            (GpuForm::Scan { input, .. }, "scan_in") => Some(input),
-            (GpuForm::Scan { output, .. }, "scan_out") => Some(output),
-            (GpuForm::Scan { .. }, _) => None,
-            (GpuForm::Particle, b) => match gather_slot(b) {
-                Some(k) if !slots.is_empty() => slots.get(k).copied(),
-                _ => Some(b),
-            },
+    /// Where a binding of this pass lives, given the fields of a gather's slots (empty for other
+    /// ops): the field of its name; a gather slot's field for `srcK` and its other buffer for
+    /// `dstK`; for the scan the fields its form names, and scratch for the rest.
+    pub fn place(&self, b: &Binding, slots: &[&'static str]) -> Place {
+        let slot = |k: u32| slots.get(k as usize).copied();
+        match (self.form, b.role) {
+            (GpuForm::Scan { input, .. }, Role::ScanIn) => Place::Field(input),
+            (GpuForm::Scan { output, .. }, Role::ScanOut) => Place::Field(output),
+            (GpuForm::Scan { .. }, _) => Place::Scratch,
+            (GpuForm::Particle, Role::Src(k)) => slot(k).map_or(Place::Field(b.name), Place::Field),
+            (GpuForm::Particle, Role::Dst(k)) => slot(k).map_or(Place::Field(b.name), Place::Spare),
+            (GpuForm::Particle, _) => Place::Field(b.name),
         }
     }
-}
-
-/// The binding names of gather slot k: (`src`, `dst`), (`src1`, `dst1`), …
-pub fn slot_names(k: usize) -> (&'static str, &'static str) {
-    const SRC: [&str; 3] = ["src", "src1", "src2"];
-    const DST: [&str; 3] = ["dst", "dst1", "dst2"];
-    (SRC[k], DST[k])
-}
-
-/// The slot of a gather binding: `src`/`dst` → 0, `src1`/`dst1` → 1, …
-pub fn gather_slot(binding: &str) -> Option<usize> {
-    let rest = binding.strip_prefix("src").or_else(|| binding.strip_prefix("dst"))?;
-    if rest.is_empty() { Some(0) } else { rest.parse().ok() }
 }

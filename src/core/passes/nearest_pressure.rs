@@ -1,26 +1,26 @@
-//! Twin of `probes.wgsl`: the paper's wall probe (docs/design.md), and `StepProbes`, the raw
-//! per-step measurements every probe pass writes into.
+//! Twin of `nearest_pressure.wgsl`: the paper's wall probe (docs/design.md), into the raw
+//! per-step measurements every probe pass writes (`sloshsph_facade::StepProbes`).
 //!
 //! For each watched inner-layer wall particle: the pressure of the nearest fluid particle
 //! within the support radius (ties: the lower id), smoothed in space by eq (23),
 //! p'ⱼ = pⱼ − ε Σₖ mₖ/ρₖ (pⱼ − pₖ) Wⱼₖ (over all neighbours k, fluid and wall); 0 when dry.
-//! The ±N-step time window is applied afterwards (`crate::probes`).
+//! The ±N-step time window is applied afterwards, by the application.
 
 use super::twin::TwinArgs;
 use super::{Domain, PassDef, entry};
-use crate::shaders::tables;
+use crate::shaders::tables::{self, nearest_pressure::Bindings};
 use crate::shared::dim::Stress;
 use crate::shared::faults::Fault;
 use crate::shared::neighbours::{GridFeed, Neighbours};
 use crate::shared::params::{KIND_FLUID, SimParams};
 
-pub const PASS: PassDef = PassDef::of(&tables::NEAREST_PRESSURE, &[entry("probe_walls", Domain::Watched)], twin);
+pub const PASS: PassDef =
+    PassDef::of(&tables::NEAREST_PRESSURE, &[entry("probe_walls", Domain::Watched)], twin_of!(nearest_pressure, twin));
 
-fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
-    let r = &a.arrays;
-    let grid = GridFeed::new(a.params, r.get("cell_start"), r.get("pos"));
-    let x = Inputs { kind: r.get("kind"), id: r.get("id"), rho: r.get("rho"), stress: r.get("stress") };
-    wall_pressures(a.params, grid, r.get("watched"), r.get("index_of_id"), &x, &mut a.probes.wall_pressure);
+fn twin(b: Bindings, a: &mut TwinArgs) -> Result<(), Fault> {
+    let grid = GridFeed::new(a.params, b.cell_start, b.pos);
+    let x = Inputs { kind: b.kind, id: b.id, rho: b.rho, stress: b.stress };
+    wall_pressures(a.params, grid, b.watched, b.index_of_id, &x, &mut a.probes.wall_pressure);
     Ok(())
 }
 

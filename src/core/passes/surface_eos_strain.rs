@@ -9,44 +9,39 @@
 
 use super::twin::TwinArgs;
 use super::{Domain, PassDef, entry};
-use crate::shaders::tables;
+use crate::shaders::tables::{self, surface_eos_strain::Bindings};
 use crate::shared::dim::{Stress, Vector};
 use crate::shared::faults::{self, Fault};
 use crate::shared::neighbours::{GridFeed, ListFeed, NeighbourLists, Neighbours, for_each_particle2};
 use crate::shared::params::SimParams;
 use rayon::prelude::*;
 
-pub const PASS: PassDef =
-    PassDef::of(&tables::SURFACE_EOS_STRAIN, &[entry("surface_eos_strain", Domain::Particles)], twin);
+pub const PASS: PassDef = PassDef::of(
+    &tables::SURFACE_EOS_STRAIN,
+    &[entry("surface_eos_strain", Domain::Particles)],
+    twin_of!(surface_eos_strain, twin),
+);
 
-fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
+fn twin(b: Bindings, a: &mut TwinArgs) -> Result<(), Fault> {
     let p = a.params;
-    let mut rho = a.arrays.take::<f32>("rho");
-    let mut stress = a.arrays.take::<Stress>("stress");
-    let (pos, vpred, rho_sum) = (a.arrays.get("pos"), a.arrays.get("vpred"), a.arrays.get::<f32>("rho_sum"));
+    let (rho, stress) = (b.rho, b.stress);
+    let (pos, vpred, rho_sum) = (b.pos, b.vpred, b.rho_sum);
     match NeighbourLists::if_fresh(a.lists.as_deref_mut()) {
         None => {
             let vol = |j: usize| p.mass / rho_sum[j];
-            let grid = GridFeed::new(p, a.arrays.get("cell_start"), pos);
-            for_each_particle2(&mut rho, &mut stress, grid, |i, near| {
-                particle(p, near, i, pos, vpred, rho_sum[i], vol)
-            });
+            let grid = GridFeed::new(p, b.cell_start, pos);
+            for_each_particle2(rho, stress, grid, |i, near| particle(p, near, i, pos, vpred, rho_sum[i], vol));
         }
         Some(lists) => {
             let mut v = std::mem::take(&mut lists.vol);
             v.resize(rho_sum.len(), 0.0);
             v.par_iter_mut().zip(rho_sum.par_iter()).for_each(|(v, &r)| *v = p.mass / r);
             let feed = ListFeed { lists, pos };
-            for_each_particle2(&mut rho, &mut stress, feed, |i, near| {
-                particle(p, near, i, pos, vpred, rho_sum[i], |j| v[j])
-            });
+            for_each_particle2(rho, stress, feed, |i, near| particle(p, near, i, pos, vpred, rho_sum[i], |j| v[j]));
             lists.vol = v;
         }
     }
-    let fault = faults::density_fault(p, a.arrays.get("id"), &rho);
-    a.arrays.put("rho", rho);
-    a.arrays.put("stress", stress);
-    fault.map_or(Ok(()), Err)
+    faults::density_fault(p, b.id, rho).map_or(Ok(()), Err)
 }
 
 /// One particle: the Shepard sum and velocity-gradient sums over its neighbours (`vol(j)` is

@@ -11,7 +11,7 @@
 use super::twin::TwinArgs;
 use super::{Domain, PassDef, entry};
 use crate::fields::REDUCE;
-use crate::shaders::tables;
+use crate::shaders::tables::{self, wall_loads::Bindings};
 use crate::shared::adami::extrapolated_pressure;
 use crate::shared::dim::{DIM, Vector, z_of};
 use crate::shared::faults::Fault;
@@ -22,18 +22,15 @@ use rayon::prelude::*;
 use sloshsph_case::TankShape;
 use sloshsph_facade::wall_loads::{self, Component};
 
-pub const PASS: PassDef = PassDef {
-    defines: DEFINES,
-    ..PassDef::of(
-        &tables::WALL_LOADS,
-        &[
-            entry("probe_faces", Domain::Watched),
-            entry("probe_force_partials", Domain::Reduce),
-            entry("probe_force_total", Domain::Single),
-        ],
-        twin,
-    )
-};
+pub const PASS: PassDef = PassDef::of(
+    &tables::WALL_LOADS,
+    &[
+        entry("probe_faces", Domain::Watched),
+        entry("probe_force_partials", Domain::Reduce),
+        entry("probe_force_total", Domain::Single),
+    ],
+    twin_of!(wall_loads, twin),
+);
 
 /// The wall groups of this dimension, in the order of `StepProbes::wall_force` (the facade's
 /// layout: `sloshsph_facade::wall_loads`). In 3-D a box adds its front (z = 0) and back
@@ -44,28 +41,22 @@ pub const GROUPS: &[&str] = wall_loads::groups(DIM);
 pub const COMPONENTS: usize = wall_loads::components(DIM);
 /// Force (and moment) components summed per step.
 pub const SUMS: usize = wall_loads::sums(DIM);
-/// The same numbers for the shader (checked against these by a unit test).
-#[cfg(feature = "dim2")]
-const DEFINES: &str = "const GROUPS: u32 = 5u;\nconst COMPONENTS: u32 = 2u;\nconst SHAPE_CYLINDER: u32 = 2u;\n";
-#[cfg(feature = "dim3")]
-const DEFINES: &str = "const GROUPS: u32 = 8u;\nconst COMPONENTS: u32 = 7u;\nconst SHAPE_CYLINDER: u32 = 2u;\n";
 
 /// Where the moment sums of a group start (3-D): Σ y Fx, Σ x Fy, Σ y Fz, Σ z Fy.
 const MOMENTS: [usize; 4] =
     [Component::YFx.offset(), Component::XFy.offset(), Component::YFz.offset(), Component::ZFy.offset()];
 
-fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
-    let r = &a.arrays;
+fn twin(b: Bindings, a: &mut TwinArgs) -> Result<(), Fault> {
     let p = a.params;
-    let (pos, kind, rho): (&[Vector], &[u32], &[f32]) = (r.get("pos"), r.get("kind"), r.get("rho"));
-    let grid = GridFeed::<Wendland>::with_kernel(p, r.get("cell_start"), pos);
+    let (pos, kind, rho) = (b.pos, b.kind, b.rho);
+    let grid = GridFeed::<Wendland>::with_kernel(p, b.cell_start, pos);
     let body = a.step.body();
-    let faces: &[Vector] = r.get("face_pts");
-    a.probes.wall_pressure = faces
+    a.probes.wall_pressure = b
+        .face_pts
         .par_iter()
         .map(|&x| transmitted_pressure(p, extrapolated_pressure(p, &mut { grid }, kind, rho, x, body)))
         .collect();
-    a.probes.wall_force = wall_forces(p, pos, kind, r.get("acc"));
+    a.probes.wall_force = wall_forces(p, pos, kind, b.acc);
     Ok(())
 }
 
@@ -168,10 +159,15 @@ pub fn wall_forces(p: &SimParams, pos: &[Vector], kind: &[u32], acc: &[Vector]) 
 mod tests {
     use super::*;
 
+    /// The wall groups and sums of the dimension's WGSL module, and the cylinder's shape code of
+    /// the parameters' module, are the facade's and the case's.
     #[test]
-    fn the_shader_defines_match_the_facade_layout() {
-        assert!(DEFINES.contains(&format!("const GROUPS: u32 = {}u;", GROUPS.len())), "{DEFINES}");
-        assert!(DEFINES.contains(&format!("const COMPONENTS: u32 = {COMPONENTS}u;")), "{DEFINES}");
-        assert!(DEFINES.contains(&format!("const SHAPE_CYLINDER: u32 = {}u;", TankShape::Cylinder as u32)));
+    fn the_shader_constants_match_the_facade_layout() {
+        let module = |name: &str| tables::SHARED.iter().find(|(n, _)| *n == name).expect("a shared module").1;
+        let dim = module(crate::shared::dim::WGSL_MODULE);
+        assert!(dim.contains(&format!("const WALL_GROUPS: u32 = {}u;", GROUPS.len())), "{dim}");
+        assert!(dim.contains(&format!("const WALL_COMPONENTS: u32 = {COMPONENTS}u;")), "{dim}");
+        let shape = format!("const SHAPE_CYLINDER: u32 = {}u;", TankShape::Cylinder as u32);
+        assert!(module("params").contains(&shape), "{shape}");
     }
 }

@@ -11,7 +11,7 @@
 
 use super::twin::TwinArgs;
 use super::{Domain, PassDef, entry};
-use crate::shaders::tables;
+use crate::shaders::tables::{self, wall_pressure::Bindings};
 use crate::shared::adami::extrapolated_pressure;
 use crate::shared::dim::Vector;
 use crate::shared::faults::{self, Fault};
@@ -20,7 +20,8 @@ use crate::shared::params::{KIND_FLUID, SimParams};
 use crate::shared::wendland::Wendland;
 use rayon::prelude::*;
 
-pub const PASS: PassDef = PassDef::of(&tables::WALL_PRESSURE, &[entry("wall_pressure", Domain::Particles)], twin);
+pub const PASS: PassDef =
+    PassDef::of(&tables::WALL_PRESSURE, &[entry("wall_pressure", Domain::Particles)], twin_of!(wall_pressure, twin));
 
 mod lanes;
 
@@ -51,21 +52,18 @@ fn fluid_pressure(p: &SimParams, rho: f32) -> f32 {
     p.c0_sq * (rho - p.rho0)
 }
 
-fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
-    let mut press = a.arrays.take::<f32>("press");
-    let mut rho = a.arrays.take::<f32>("rho");
-    let (mut p_rho2, mut vol) = (a.arrays.take::<f32>("p_rho2"), a.arrays.take::<f32>("vol"));
-    let arr = &a.arrays;
-    let (pos, kind): (&[Vector], &[u32]) = (arr.get("pos"), arr.get("kind"));
+fn twin(b: Bindings, a: &mut TwinArgs) -> Result<(), Fault> {
+    let (press, rho, p_rho2, vol) = (b.press, b.rho, b.p_rho2, b.vol);
+    let (pos, kind) = (b.pos, b.kind);
     let body = a.step.body();
     let p = a.params;
-    let grid = GridFeed::<Wendland>::with_kernel(p, arr.get("cell_start"), pos);
-    let x = Inputs { p, pos, kind, rho: &rho, body };
+    let grid = GridFeed::<Wendland>::with_kernel(p, b.cell_start, pos);
+    let x = Inputs { p, pos, kind, rho, body };
     if a.lists.is_some() {
         // The CPU's fast path (listed mode): the same bits, several wall particles at a time.
-        lanes::run(&x, grid, &mut press);
+        lanes::run(&x, grid, press);
     } else {
-        for_each_particle(&mut press, grid, |i, near| pressure(&x, near, i));
+        for_each_particle(press, grid, |i, near| pressure(&x, near, i));
     }
     // Then, per particle as the shader ends: the wall's density, p/ρ² and m/ρ.
     let outs = rho.par_iter_mut().zip(p_rho2.par_iter_mut()).zip(vol.par_iter_mut());
@@ -76,10 +74,5 @@ fn twin(a: &mut TwinArgs) -> Result<(), Fault> {
         *q = pr / (*r * *r);
         *v = p.mass / *r;
     });
-    let fault = faults::density_fault(p, arr.get("id"), &rho);
-    a.arrays.put("press", press);
-    a.arrays.put("rho", rho);
-    a.arrays.put("p_rho2", p_rho2);
-    a.arrays.put("vol", vol);
-    fault.map_or(Ok(()), Err)
+    faults::density_fault(p, b.id, rho).map_or(Ok(()), Err)
 }

@@ -17,6 +17,7 @@ use crate::passes::{
     delta_force, density_step, flow, gather, gather_id, gather3, gauges, leapfrog, wall_loads, wall_pressure,
 };
 use crate::schemes::recording::{Op, Recording};
+use crate::shaders::names;
 use crate::shared::kernel::KernelKind;
 
 const STATE: Life = Life::Carried { checkpoint: true };
@@ -26,17 +27,17 @@ const STATE: Life = Life::Carried { checkpoint: true };
 /// the pair loop's per-particle terms; the wall faces the probes interpolate at and the forces
 /// on the wall groups; and every scheme's grid and probe fields (`scheme_fields!`).
 pub const FIELDS: &[FieldDecl] = scheme_fields![
-    FieldDecl::new("pos", Vector, Particles, STATE, true),
-    FieldDecl::new("vel", Vector, Particles, STATE, false),
-    FieldDecl::new("vpred", Vector, Particles, STATE, true),
-    FieldDecl::new("rho", F32, Particles, STATE, true),
-    FieldDecl::new("kind", crate::fields::Elem::U32, Particles, STATE, true),
-    FieldDecl::new("press", F32, Particles, Step, true),
-    FieldDecl::new("drho", F32, Particles, Step, false),
-    FieldDecl::new("p_rho2", F32, Particles, Step, false),
-    FieldDecl::new("vol", F32, Particles, Step, false),
-    FieldDecl::new("face_pts", Vector, Watched, Input, false),
-    FieldDecl::new("wall_force", F32, WallForces, BatchOut { cleared: false }, false),
+    FieldDecl::new(names::POS, Vector, Particles, STATE, true),
+    FieldDecl::new(names::VEL, Vector, Particles, STATE, false),
+    FieldDecl::new(names::VPRED, Vector, Particles, STATE, true),
+    FieldDecl::new(names::RHO, F32, Particles, STATE, true),
+    FieldDecl::new(names::KIND, crate::fields::Elem::U32, Particles, STATE, true),
+    FieldDecl::new(names::PRESS, F32, Particles, Step, true),
+    FieldDecl::new(names::DRHO, F32, Particles, Step, false),
+    FieldDecl::new(names::P_RHO2, F32, Particles, Step, false),
+    FieldDecl::new(names::VOL, F32, Particles, Step, false),
+    FieldDecl::new(names::FACE_PTS, Vector, Watched, Input, false),
+    FieldDecl::new(names::WALL_FORCE, F32, WallForces, BatchOut { cleared: false }, false),
 ];
 
 /// One step: leap-frog and the density step of the previous step; the grid and the gathers;
@@ -44,10 +45,10 @@ pub const FIELDS: &[FieldDecl] = scheme_fields![
 pub const RECORDING: Recording = Recording {
     advance: &[Op::Dispatch(&leapfrog::PASS), Op::Dispatch(&density_step::PASS)],
     gathers: &[
-        Op::Gather { pass: &gather3::GATHER_VECTOR3, fields: &["pos", "vel", "vpred"] },
-        Op::Gather { pass: &gather::GATHER_F32, fields: &["rho"] },
-        Op::Gather { pass: &gather::GATHER_U32, fields: &["kind"] },
-        Op::Gather { pass: &gather_id::GATHER_ID, fields: &["id"] },
+        Op::Gather { pass: &gather3::GATHER_VECTOR3, fields: &[names::POS, names::VEL, names::VPRED] },
+        Op::Gather { pass: &gather::GATHER_F32, fields: &[names::RHO] },
+        Op::Gather { pass: &gather::GATHER_U32, fields: &[names::KIND] },
+        Op::Gather { pass: &gather_id::GATHER_ID, fields: &[names::ID] },
     ],
     physics: &[Op::Dispatch(&wall_pressure::PASS), Op::Dispatch(&delta_force::PASS)],
     probe: &[Op::Dispatch(&wall_loads::PASS), Op::Dispatch(&flow::PASS), Op::Dispatch(&gauges::GAUGES_WENDLAND)],

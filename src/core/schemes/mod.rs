@@ -15,6 +15,7 @@ macro_rules! scheme_fields {
 
 pub mod costs;
 pub mod delta_sph;
+#[cfg(feature = "dim2")]
 pub mod ono2007;
 pub mod recording;
 
@@ -23,37 +24,36 @@ use crate::fields::{
     Elem::{F32, U32, Vector as VectorField},
     Extent::{
         BatchColumns, BatchFaults, BatchGauges, BatchWatched, Cells, CellsPlusOne, EnergySums, Gauges, Particles,
-        Watched,
     },
     FieldDecl,
     Life::{BatchOut, Carried, Input, Step},
     StepState,
 };
 use crate::passes::PassDef;
-use crate::shared::dim::{DIM, Vector};
+use crate::shaders::names;
+use crate::shared::dim::Vector;
 use crate::shared::kernel::KernelKind;
 use recording::Recording;
 use sloshsph_case::SchemeKind;
 
 /// The fields every scheme has, after its own (`scheme_fields!`): the particle id (carried, not
 /// checkpointed: a checkpoint is by id) and the grid sort's arrays, the acceleration, the
-/// probes' inputs (watched wall particles, gauge lines) and batch outputs, and the fault words.
+/// probes' input (the gauge lines) and batch outputs, and the fault words.
 pub const COMMON_FIELDS: &[FieldDecl] = &[
-    FieldDecl::new("id", U32, Particles, Carried { checkpoint: false }, false),
-    FieldDecl::new("cell", U32, Particles, Step, false),
-    FieldDecl::new("cell_count", U32, CellsPlusOne, Step, false),
-    FieldDecl::new("cursor", U32, Cells, Step, false),
-    FieldDecl::new("cell_start", U32, CellsPlusOne, Step, false),
-    FieldDecl::new("sorted", U32, Particles, Step, false),
-    FieldDecl::new("index_of_id", U32, Particles, Step, false),
-    FieldDecl::new("acc", VectorField, Particles, Step, false),
-    FieldDecl::new("watched", U32, Watched, Input, false),
-    FieldDecl::new("gauge_pts", VectorField, Gauges, Input, false),
-    FieldDecl::new("wall_p", F32, BatchWatched, BatchOut { cleared: false }, false),
-    FieldDecl::new("columns", U32, BatchColumns, BatchOut { cleared: true }, false),
-    FieldDecl::new("energy", F32, EnergySums, BatchOut { cleared: false }, false),
-    FieldDecl::new("eta", F32, BatchGauges, BatchOut { cleared: false }, false),
-    FieldDecl::new("faults", U32, BatchFaults, BatchOut { cleared: true }, false),
+    FieldDecl::new(names::ID, U32, Particles, Carried { checkpoint: false }, false),
+    FieldDecl::new(names::CELL, U32, Particles, Step, false),
+    FieldDecl::new(names::CELL_COUNT, U32, CellsPlusOne, Step, false),
+    FieldDecl::new(names::CURSOR, U32, Cells, Step, false),
+    FieldDecl::new(names::CELL_START, U32, CellsPlusOne, Step, false),
+    FieldDecl::new(names::SORTED, U32, Particles, Step, false),
+    FieldDecl::new(names::INDEX_OF_ID, U32, Particles, Step, false),
+    FieldDecl::new(names::ACC, VectorField, Particles, Step, false),
+    FieldDecl::new(names::GAUGE_PTS, VectorField, Gauges, Input, false),
+    FieldDecl::new(names::WALL_P, F32, BatchWatched, BatchOut { cleared: false }, false),
+    FieldDecl::new(names::COLUMNS, U32, BatchColumns, BatchOut { cleared: true }, false),
+    FieldDecl::new(names::ENERGY, F32, EnergySums, BatchOut { cleared: false }, false),
+    FieldDecl::new(names::ETA, F32, BatchGauges, BatchOut { cleared: false }, false),
+    FieldDecl::new(names::FAULTS, U32, BatchFaults, BatchOut { cleared: true }, false),
 ];
 
 /// `a` then `b`, as an array of N = a.len() + b.len() fields (for `scheme_fields!`).
@@ -97,27 +97,33 @@ impl InitialParticles {
     /// particles by name. v_{−½} and the predicted velocity both start as the velocity.
     pub fn state(&self, decls: &[FieldDecl]) -> StepState {
         let of = |name: &'static str| match name {
-            "pos" => Array::Vector(self.pos.clone()),
-            "vel" | "vpred" => Array::Vector(self.vel.clone()),
-            "kind" => Array::U32(self.kind.clone()),
-            "rho" => Array::F32(self.rho.clone()),
+            names::POS => Array::Vector(self.pos.clone()),
+            names::VEL | names::VPRED => Array::Vector(self.vel.clone()),
+            names::KIND => Array::U32(self.kind.clone()),
+            names::RHO => Array::F32(self.rho.clone()),
             other => panic!("no initial value for the checkpointed field {other:?}"),
         };
         StepState { fields: decls.iter().filter(|d| d.checkpointed()).map(|d| (d.name, of(d.name))).collect() }
     }
 }
 
-/// The scheme of a case's `scheme.kind`.
+/// The scheme of a case's `scheme.kind`: in 3-D always δ-SPH, the only scheme the 3-D build has
+/// (a 3-D case that names the paper's scheme is refused by its validation and by
+/// `Solver::start`, so the 3-D build is never asked for it).
 pub fn of_kind(kind: SchemeKind) -> Scheme {
     match kind {
+        #[cfg(feature = "dim2")]
         SchemeKind::Ono2007 => ono2007::SCHEME,
-        SchemeKind::DeltaSph => delta_sph::SCHEME,
+        _ => delta_sph::SCHEME,
     }
 }
 
 /// The schemes this build runs: both in 2-D; in 3-D δ-SPH (the paper's stress layout is 2-D,
 /// and a 3-D case refuses it).
-pub const ALL: &[Scheme] = if DIM == 2 { &[ono2007::SCHEME, delta_sph::SCHEME] } else { &[delta_sph::SCHEME] };
+#[cfg(feature = "dim2")]
+pub const ALL: &[Scheme] = &[ono2007::SCHEME, delta_sph::SCHEME];
+#[cfg(feature = "dim3")]
+pub const ALL: &[Scheme] = &[delta_sph::SCHEME];
 
 /// Every pass the schemes of this build record, each once: the registry (the naga checks and
 /// the device limits walk it).

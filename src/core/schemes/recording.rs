@@ -8,8 +8,10 @@
 //! grid, the gathers into cell order, then the physics at the new positions) and `probe`
 //! (measurements of the computed step). The grid is the same for every scheme: `GRID`.
 
-use crate::fields::{FieldDecl, index_of};
+use crate::fields::{Elem, FieldDecl, Life, Place, index_of};
 use crate::passes::{PassDef, cell_sort, grid_count, grid_scan, grid_scatter};
+use crate::shaders::names;
+use crate::shaders::{Binding, WgslElem};
 
 /// One operation of a step.
 #[derive(Clone, Copy, Debug)]
@@ -27,8 +29,8 @@ pub enum Op {
 /// The counting sort into the neighbour grid, every scheme's first ops of a step: the cell
 /// histogram, its exclusive scan, the scatter into cells and the sort of each cell by id.
 pub const GRID: &[Op] = &[
-    Op::Clear("cell_count"),
-    Op::Clear("cursor"),
+    Op::Clear(names::CELL_COUNT),
+    Op::Clear(names::CURSOR),
     Op::Dispatch(&grid_count::PASS),
     Op::Dispatch(&grid_scan::PASS),
     Op::Dispatch(&grid_scatter::PASS),
@@ -57,12 +59,20 @@ impl Op {
         if let Op::Gather { fields, .. } = *self { fields } else { &[] }
     }
 
+    /// Where a binding of this op lives (`PassDef::place`; a clear's field for a clear).
+    pub fn place(&self, b: &Binding) -> Place {
+        match *self {
+            Op::Gather { pass, .. } | Op::Dispatch(pass) => pass.place(b, self.slots()),
+            Op::Clear(f) => Place::Field(f),
+        }
+    }
+
     /// The field a binding of this op is bound to (a gather's `srcK` and `dstK` are its field K;
     /// None for the scan's scratch).
-    pub fn field_of(&self, binding: &'static str) -> Option<&'static str> {
-        match *self {
-            Op::Gather { pass, .. } | Op::Dispatch(pass) => pass.field_of(binding, self.slots()),
-            Op::Clear(f) => Some(f),
+    pub fn field_of(&self, b: &Binding) -> Option<&'static str> {
+        match self.place(b) {
+            Place::Field(f) | Place::Spare(f) => Some(f),
+            Place::Scratch => None,
         }
     }
 
@@ -72,7 +82,7 @@ impl Op {
             Op::Clear(f) => vec![(f, true)],
             _ => {
                 let p = self.pass().expect("a pass");
-                p.bindings().filter_map(|b| self.field_of(b.name).map(|f| (f, b.writes()))).collect()
+                p.bindings().filter_map(|b| self.field_of(b).map(|f| (f, b.writes()))).collect()
             }
         }
     }
@@ -116,15 +126,19 @@ impl Recording {
         v
     }
 
-    /// Checks the recording against its fields: every binding names a declared field, and every
-    /// carried field is gathered exactly once per step (so both buffers of every field swap
-    /// together and two sets of GPU bind groups serve every step).
+    /// Checks the recording against its fields: every binding names a declared field of its
+    /// element type and layout and writes no input (`binding_errors`), every pass sets its
+    /// shader's overrides, and every carried field is gathered exactly once per step (so both
+    /// buffers of every field swap together and two sets of GPU bind groups serve every step).
     pub fn check(&self, fields: &[FieldDecl]) -> Result<(), String> {
         for op in self.ops() {
             for (n, _) in op.bound_fields() {
                 if !fields.iter().any(|d| d.name == n) {
                     return Err(format!("{}: binds {n:?}, which the scheme does not declare", op.label()));
                 }
+            }
+            if let Some(e) = binding_errors(op, fields).into_iter().next() {
+                return Err(e);
             }
             if let Op::Gather { fields: gathered, .. } = op
                 && let Some(f) = gathered.iter().find(|f| !fields[index_of(fields, f)].carried())
@@ -151,4 +165,43 @@ impl Recording {
         }
         Ok(())
     }
+}
+
+/// What an op binds that its fields do not allow: an array of another element type or element
+/// size than the field's (a generic `Elem` is the pass's `generic`), a write to a field set once
+/// at the start; and overrides its pass and its shader disagree on.
+pub fn binding_errors(op: &Op, fields: &[FieldDecl]) -> Vec<String> {
+    let Some(pass) = op.pass() else { return Vec::new() };
+    let shader = pass.shader;
+    let mut out = Vec::new();
+    for b in pass.bindings() {
+        let Some(d) = op.field_of(b).and_then(|f| fields.iter().find(|d| d.name == f)) else { continue };
+        let elem = match b.elem {
+            WgslElem::U32 | WgslElem::AtomicU32 => Some(Elem::U32),
+            WgslElem::F32 => Some(Elem::F32),
+            WgslElem::Vector => Some(Elem::Vector),
+            WgslElem::Stress => Some(Elem::Stress),
+            WgslElem::Generic => pass.generic,
+            WgslElem::Struct => None,
+        };
+        let at = format!("{}: `{}` of shaders/{}.wgsl", op.label(), b.name, shader.name);
+        if elem != Some(d.elem) {
+            out.push(format!("{at} is an array of {elem:?}, the field {} is {:?}", d.name, d.elem));
+        } else if b.elem != WgslElem::Generic && u64::from(b.stride) != d.elem.bytes() {
+            out.push(format!("{at} has {}-byte elements, the field {}'s are {}", b.stride, d.name, d.elem.bytes()));
+        }
+        if b.writes() && d.life == Life::Input {
+            out.push(format!("{at} writes {}, an input set once at the start", d.name));
+        }
+    }
+    let set: Vec<&str> = pass.overrides.iter().map(|(n, _)| *n).collect();
+    if !shader.overrides.iter().all(|n| set.contains(n)) || !set.iter().all(|n| shader.overrides.contains(n)) {
+        out.push(format!(
+            "{}: sets the overrides {set:?}, shaders/{}.wgsl declares {:?}",
+            op.label(),
+            shader.name,
+            shader.overrides
+        ));
+    }
+    out
 }

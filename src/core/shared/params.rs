@@ -2,7 +2,7 @@
 //! `#[repr(C)]` plain-old-data struct, the per-step uniform and the particle kinds.
 //!
 //! The GPU passes read the same bytes as a uniform buffer, so every field is a 4-byte scalar and
-//! the struct is padded to a multiple of 16 bytes (`tests/shader_layout.rs` compares the
+//! the struct is padded to a multiple of 16 bytes (`tests/core/layout.rs` compares the
 //! offsets with naga's).
 
 use crate::shared::dim::DIM;

@@ -12,10 +12,11 @@ pub mod scan;
 use super::Start;
 use super::backend::{Backend, BatchFailure, ParticleSnapshot, snapshot_fields};
 use crate::fields::REDUCE;
-use crate::fields::{Array, Sizes, StepState, index_of};
+use crate::fields::{Array, Life, Sizes, StepState, index_of};
 use crate::passes::{GpuForm, PassDef};
 use crate::schemes::Scheme;
 use crate::schemes::recording::Op;
+use crate::shaders::names;
 use crate::shared::faults::Fault;
 use crate::shared::params::{Drive, SimParams, StepUniform};
 use buffers::FieldBuffers;
@@ -43,14 +44,13 @@ pub fn sizes(params: &SimParams, n: usize, batch: usize) -> Sizes {
     Sizes::of(params, n, batch)
 }
 
-/// The probe outputs a batch reads back, in this order, of those the scheme declares.
-const PROBE_OUTPUTS: [&str; 6] = ["wall_p", "columns", "energy", "eta", "wall_force", "faults"];
-
-/// The declared probe outputs of a scheme with their bytes for a batch of `s.batch` steps.
+/// The probe outputs a batch reads back — the scheme's batch outputs, in declared order — with
+/// their bytes for a batch of `s.batch` steps.
 fn probe_outputs(scheme: &Scheme, s: &Sizes) -> Vec<(&'static str, u64)> {
-    PROBE_OUTPUTS
+    scheme
+        .fields
         .iter()
-        .filter_map(|n| scheme.fields.iter().find(|d| d.name == *n))
+        .filter(|d| matches!(d.life, Life::BatchOut { .. }))
         .map(|d| (d.name, s.len(d.extent) * d.elem.bytes()))
         .collect()
 }
@@ -103,7 +103,7 @@ impl GpuEngine {
         let sizes = sizes(&params, n, batch_cap);
         let ids: Vec<u32> = (0..n as u32).collect();
         let mut init: Vec<(&str, &[u8])> = state.fields.iter().map(|(k, a)| (*k, a.bytes())).collect();
-        init.extend([("id", bytemuck::cast_slice(&ids)), ("index_of_id", bytemuck::cast_slice(&ids))]);
+        init.extend([(names::ID, bytemuck::cast_slice(&ids)), (names::INDEX_OF_ID, bytemuck::cast_slice(&ids))]);
         let inputs = inputs.arrays(&scheme);
         init.extend(inputs.iter().map(|(k, a)| (*k, a.bytes())));
         let fields = FieldBuffers::new(d, scheme.fields, &sizes, &init);
@@ -326,12 +326,12 @@ impl GpuEngine {
     }
 
     /// Fields in id order, as arrays.
-    fn fields_by_id(&self, names: &[&'static str]) -> Result<Vec<(&'static str, Array)>, String> {
-        let mut all: Vec<&str> = names.to_vec();
-        all.push("id");
+    fn fields_by_id(&self, fields: &[&'static str]) -> Result<Vec<(&'static str, Array)>, String> {
+        let mut all: Vec<&str> = fields.to_vec();
+        all.push(names::ID);
         let data = self.read_fields(&all, |_| self.parity)?;
-        let id: Vec<u32> = bytemuck::pod_collect_to_vec(&data[names.len()]);
-        Ok(names
+        let id: Vec<u32> = bytemuck::pod_collect_to_vec(&data[fields.len()]);
+        Ok(fields
             .iter()
             .zip(&data)
             .map(|(n, b)| {
@@ -395,12 +395,12 @@ fn decode_probes(d: &[(&str, &[u8])], s: &Sizes, out: &mut Vec<StepProbes>) -> R
     let (nw, nc, ng) = (s.watched as usize, s.columns as usize, s.gauges as usize);
     let ns = crate::passes::wall_loads::SUMS;
     let get = |name: &str| d.iter().find(|(n, _)| *n == name).map_or(&[][..], |(_, b)| *b);
-    let wall: Vec<f32> = bytemuck::pod_collect_to_vec(get("wall_p"));
-    let cols: Vec<u32> = bytemuck::pod_collect_to_vec(get("columns"));
-    let energy: Vec<f32> = bytemuck::pod_collect_to_vec(get("energy"));
-    let eta: Vec<f32> = bytemuck::pod_collect_to_vec(get("eta"));
-    let forces: Vec<f32> = bytemuck::pod_collect_to_vec(get("wall_force"));
-    let faults: Vec<u32> = bytemuck::pod_collect_to_vec(get("faults"));
+    let wall: Vec<f32> = bytemuck::pod_collect_to_vec(get(names::WALL_P));
+    let cols: Vec<u32> = bytemuck::pod_collect_to_vec(get(names::COLUMNS));
+    let energy: Vec<f32> = bytemuck::pod_collect_to_vec(get(names::ENERGY));
+    let eta: Vec<f32> = bytemuck::pod_collect_to_vec(get(names::ETA));
+    let forces: Vec<f32> = bytemuck::pod_collect_to_vec(get(names::WALL_FORCE));
+    let faults: Vec<u32> = bytemuck::pod_collect_to_vec(get(names::FAULTS));
     let slot = |v: &[f32], k: usize, i: usize| if v.is_empty() { Vec::new() } else { v[i * k..(i + 1) * k].to_vec() };
     for i in 0..s.batch as usize {
         let e = &faults[i * FAULTS as usize..(i + 1) * FAULTS as usize];

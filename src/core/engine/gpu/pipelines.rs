@@ -67,7 +67,10 @@ impl Pass {
                     layout: Some(&pl),
                     module: &module,
                     entry_point: Some(e.name),
-                    compilation_options: Default::default(),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants: def.overrides,
+                        ..Default::default()
+                    },
                     cache: None,
                 })
             })

@@ -4,7 +4,7 @@
 
 use super::buffers::FieldBuffers;
 use super::pipelines::Pass;
-use crate::fields::index_of;
+use crate::fields::{Place, index_of};
 use crate::passes::Domain;
 use crate::schemes::Scheme;
 use crate::schemes::recording::Op;
@@ -103,12 +103,10 @@ fn prepare(cx: &Context, op: &'static Op, par: &mut [usize]) -> Step {
                     let storage: Vec<(u32, &wgpu::Buffer)> = def
                         .bindings()
                         .map(|b| {
-                            let f = op.field_of(b.name).expect("a particle pass binds fields only");
-                            let buffer = match (*op, b.name) {
-                                (Op::Gather { .. }, b) if b.starts_with("dst") => {
-                                    cx.fields.other(f, par[index_of(decls, f)])
-                                }
-                                _ => at(f, par),
+                            let buffer = match op.place(b) {
+                                Place::Field(f) => at(f, par),
+                                Place::Spare(f) => cx.fields.other(f, par[index_of(decls, f)]),
+                                Place::Scratch => unreachable!("a particle pass binds fields only"),
                             };
                             (b.binding, buffer)
                         })

@@ -65,16 +65,16 @@ impl GpuScan {
                 Some(i) => buffers[i].clone(),
             };
             // The binding numbers grid_scan.wgsl declares for each resource.
-            let at = |name: &str| pass.def.shader.binding(name).expect("grid_scan.wgsl binds it").binding;
+            use crate::shaders::tables::grid_scan::{BLOCK_SUMS, SCAN_IN, SCAN_OUT, SP};
             let bg = |a: &wgpu::Buffer, b: &wgpu::Buffer, c: &wgpu::Buffer| {
                 device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some("scan"),
                     layout: &pass.layout,
                     entries: &[
-                        wgpu::BindGroupEntry { binding: at("SP"), resource: uniforms[k].as_entire_binding() },
-                        wgpu::BindGroupEntry { binding: at("scan_in"), resource: a.as_entire_binding() },
-                        wgpu::BindGroupEntry { binding: at("scan_out"), resource: b.as_entire_binding() },
-                        wgpu::BindGroupEntry { binding: at("block_sums"), resource: c.as_entire_binding() },
+                        wgpu::BindGroupEntry { binding: SP, resource: uniforms[k].as_entire_binding() },
+                        wgpu::BindGroupEntry { binding: SCAN_IN, resource: a.as_entire_binding() },
+                        wgpu::BindGroupEntry { binding: SCAN_OUT, resource: b.as_entire_binding() },
+                        wgpu::BindGroupEntry { binding: BLOCK_SUMS, resource: c.as_entire_binding() },
                     ],
                 })
             };
