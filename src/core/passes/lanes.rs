@@ -94,11 +94,19 @@ impl RowPart {
     }
 }
 
-/// The walk of a block of 8 particles in `cells` (in x order): `f(j, part)` for every candidate
-/// j of the block's rows, row by row (plane by plane in z) and in index order within a row.
+/// The walk of a block of 8 particles in `cells` (in x order): the candidates of the block's
+/// rows, row by row (plane by plane in z) and in index order within a row, as consecutive index
+/// ranges `f(range, part)`: `part` is the lanes' parts of the row at its two ends, where only
+/// some lanes' walks have a candidate, and None in its middle, where every lane's walk has it
+/// (the lanes' cells are in x order, so their parts' starts and ends are too).
 #[target_feature(enable = "avx2")]
 #[inline]
-pub fn walk_block(p: &SimParams, cell_start: &[u32], cells: [[u32; 3]; L], mut f: impl FnMut(usize, &RowPart)) {
+pub fn walk_block(
+    p: &SimParams,
+    cell_start: &[u32],
+    cells: [[u32; 3]; L],
+    mut f: impl FnMut(std::ops::Range<usize>, Option<&RowPart>),
+) {
     let r = p.walk_reach;
     let x_lo = cells.map(|c| c[0].saturating_sub(r) as usize);
     let x_hi = cells.map(|c| (c[0] + r).min(p.grid_nx - 1) as usize + 1);
@@ -107,10 +115,13 @@ pub fn walk_block(p: &SimParams, cell_start: &[u32], cells: [[u32; 3]; L], mut f
     for plane in cz.saturating_sub(r)..=(cz + r).min(p.grid_nz - 1) {
         for row in cy.saturating_sub(r)..=(cy + r).min(p.grid_ny - 1) {
             let base = ((plane * p.grid_ny + row) * p.grid_nx) as usize;
-            let part = RowPart { lo: cast(x_lo.map(|c| cs[base + c])), hi: cast(x_hi.map(|c| cs[base + c])) };
-            for j in cs[base + x_lo[0]]..cs[base + x_hi[L - 1]] {
-                f(j as usize, &part);
-            }
+            let lo = x_lo.map(|c| cs[base + c]);
+            let hi = x_hi.map(|c| cs[base + c]);
+            let part = RowPart { lo: cast(lo), hi: cast(hi) };
+            let [first, all_from, all_to, last] = [lo[0], lo[L - 1], hi[0], hi[L - 1]].map(|k| k as usize);
+            f(first..all_from, Some(&part));
+            f(all_from..all_to, None);
+            f(all_to..last, Some(&part));
         }
     }
 }

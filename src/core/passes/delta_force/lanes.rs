@@ -76,6 +76,9 @@ mod avx2 {
         rho: F,
         fluid: F,
         any_fluid: bool,
+        /// Every lane fluid: every candidate within a lane's support is its pair, whatever its
+        /// kind, so the kind is read only for the pairs.
+        all_fluid: bool,
         p: F,
         push: F,
         a: [F; DIM],
@@ -99,6 +102,7 @@ mod avx2 {
             rho: load(x.rho),
             fluid,
             any_fluid: s.iter().any(|s| s.fluid),
+            all_fluid: s.iter().all(|s| s.fluid),
             p: load(x.p_rho2),
             push: cast(s.map(|s| s.push)),
             a: [_mm256_setzero_ps(); DIM],
@@ -120,11 +124,9 @@ mod avx2 {
     ) -> [(Vector, f32); L] {
         let (mut ln, sides) = lanes_of(x, i0, live);
         let k = Consts::of(x, &grid.kernel);
-        walk_block(x.p, grid.cell_start, cells, |j, part| {
-            let fluid = x.kind[j] == KIND_FLUID;
-            if ln.any_fluid || fluid {
-                pair(x, &k, &mut ln, part, j, fluid);
-            }
+        walk_block(x.p, grid.cell_start, cells, |range, part| match part {
+            Some(part) => range.for_each(|j| pair(x, &k, &mut ln, Some(part), j)),
+            None => range.for_each(|j| pair(x, &k, &mut ln, None, j)),
         });
         let a: [[f32; L]; DIM] = ln.a.map(cast);
         let dr: [f32; L] = cast(ln.dr);
@@ -193,17 +195,25 @@ mod avx2 {
     }
 
     /// Neighbour j (fluid or not) for every lane: the lanes whose walk has the pair (j in their
-    /// part of the row, within the support, not two walls) add its terms as `particle` does, the
-    /// others keep their sums. Only j's position is read before the lanes are known (most
-    /// candidates have none); then the rest of its `Side`.
+    /// part of the row — every lane's where `part` is None —, within the support, not two walls)
+    /// add its terms as `particle` does, the others keep their sums. Only j's position (and its
+    /// kind, unless every lane is fluid) is read before the lanes are known (most candidates
+    /// have none); then the rest of its `Side`.
     #[target_feature(enable = "avx2")]
     #[inline]
-    fn pair(x: &Inputs, k: &Consts, ln: &mut Lanes, part: &RowPart, j: usize, fluid: bool) {
+    fn pair(x: &Inputs, k: &Consts, ln: &mut Lanes, part: Option<&RowPart>, j: usize) {
+        let wall_j = !ln.all_fluid && x.kind[j] != KIND_FLUID;
+        if wall_j && !ln.any_fluid {
+            return;
+        }
         let xj = components(x.pos[j]);
         let d: [F; DIM] = std::array::from_fn(|c| _mm256_sub_ps(ln.x[c], splat(xj[c])));
         let r2 = dot(&d, &d);
-        let within = _mm256_and_ps(part.has(j as u32), lt(r2, k.support2));
-        let on = if fluid { within } else { _mm256_and_ps(within, ln.fluid) };
+        let within = match part {
+            Some(part) => _mm256_and_ps(part.has(j as u32), lt(r2, k.support2)),
+            None => lt(r2, k.support2),
+        };
+        let on = if wall_j { _mm256_and_ps(within, ln.fluid) } else { within };
         if _mm256_movemask_ps(on) == 0 {
             return;
         }

@@ -33,7 +33,7 @@ fn chunk(x: &Inputs, mut grid: GridFeed<Wendland>, i0: usize, out: &mut [f32]) {
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use super::super::{Inputs, fluid_pressure, pressure};
-    use crate::passes::lanes::{F, L, dot, lane_particle, lt, row_block, splat, walk_block};
+    use crate::passes::lanes::{F, L, RowPart, dot, lane_particle, lt, row_block, splat, walk_block};
     use crate::shared::dim::{DIM, Vector, add_dot, components};
     use crate::shared::neighbours::GridFeed;
     use crate::shared::params::KIND_FLUID;
@@ -86,14 +86,18 @@ mod avx2 {
             std::array::from_fn(|c| cast::<[f32; L], F>(std::array::from_fn(|l| components(x.pos[at(l)])[c])));
         let (support2, inv_h, sigma) = (splat(p.support2), splat(kernel.inv_h), splat(kernel.sigma));
         let mut s = Sums { sp: _mm256_setzero_ps(), sw: _mm256_setzero_ps(), sr: [_mm256_setzero_ps(); DIM] };
-        walk_block(p, grid.cell_start, cells, |j, part| {
+        let mut candidate = |j: usize, part: Option<&RowPart>| {
             if x.kind[j] != KIND_FLUID {
                 return;
             }
             let xj = components(x.pos[j]);
             let d: [F; DIM] = std::array::from_fn(|c| _mm256_sub_ps(xi[c], splat(xj[c])));
             let r2 = dot(&d, &d);
-            let on = _mm256_and_ps(_mm256_and_ps(part.has(j as u32), lt(r2, support2)), wall_lanes);
+            let within = match part {
+                Some(part) => _mm256_and_ps(part.has(j as u32), lt(r2, support2)),
+                None => lt(r2, support2),
+            };
+            let on = _mm256_and_ps(within, wall_lanes);
             if _mm256_movemask_ps(on) == 0 {
                 return;
             }
@@ -105,6 +109,10 @@ mod avx2 {
             for (sr, d) in s.sr.iter_mut().zip(d) {
                 *sr = _mm256_blendv_ps(*sr, _mm256_add_ps(*sr, _mm256_mul_ps(_mm256_mul_ps(splat(rho_j), d), w)), on);
             }
+        };
+        walk_block(p, grid.cell_start, cells, |range, part| match part {
+            Some(part) => range.for_each(|j| candidate(j, Some(part))),
+            None => range.for_each(|j| candidate(j, None)),
         });
         let (sp, sw): ([f32; L], [f32; L]) = (cast(s.sp), cast(s.sw));
         let sr: [[f32; L]; DIM] = s.sr.map(cast);
