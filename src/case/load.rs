@@ -188,13 +188,13 @@ mod tests {
     }
 
     /// δ-SPH's default h/dx follows the tank's dimensions (2.5 in 2-D, 2 in 3-D, the wall layers
-    /// with it), and `pinned` writes the defaults out unchanged, so a checkpoint's case keeps
-    /// them whatever a later build's defaults.
+    /// with it: five in 2-D, ⌈2h/dx⌉; three in 3-D, ⌈2h/dx − 1⌉), and `pinned` writes the defaults
+    /// out unchanged, so a checkpoint's case keeps them whatever a later build's defaults.
     #[test]
     fn delta_sph_defaults_follow_the_dimensions_and_pin() {
         let delta = include_str!("../../cases/paper-tank-delta-sph.toml");
         let cylinder = include_str!("../../cases/cylinder-lab.toml");
-        for (text, h, layers) in [(delta, 2.5, 5), (cylinder, 2.0, 4)] {
+        for (text, h, layers) in [(delta, 2.5, 5), (cylinder, 2.0, 3)] {
             let l = Case::from_text("case", text, &[]).unwrap();
             let (c, p) = (&l.case, l.case.pinned());
             assert_eq!((c.h_over_dx(), c.wall_layers()), (h, layers));

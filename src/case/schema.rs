@@ -58,8 +58,7 @@ pub struct Tank {
     /// Inner height, m.
     pub height: f64,
     pub top: Top,
-    /// Layers of fixed wall particles outside the inner faces (default: as many as the kernel's
-    /// support 2h spans, `Case::wall_layers`).
+    /// Layers of fixed wall particles outside the inner faces (default: `Case::wall_layers`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wall_layers: Option<u32>,
     /// Internal plates of wall particles, attached to a wall, the floor or the roof.
@@ -540,9 +539,13 @@ impl Excitation {
 }
 
 impl Case {
-    /// The wall layers: the case's, or as many as the support 2h spans, ⌈2h/dx⌉.
+    /// The wall layers: the case's, or by default in 3-D the layers the support reaches
+    /// (`support_layers`), in 2-D one more, ⌈2h/dx⌉ (the margin the 2-D results were validated
+    /// with; in 3-D the outer layer is a sixth to a third of the particles and changed no result
+    /// by more than 0.01 %: docs/performance.md, "3-D: the wall layers the support reaches").
     pub fn wall_layers(&self) -> u32 {
-        self.tank.wall_layers.unwrap_or(self.support_layers())
+        let margin = u32::from(self.tank.shape.dim() == 2);
+        self.tank.wall_layers.unwrap_or(self.support_layers() + margin)
     }
 
     /// The case with the defaults that depend on the build written out (h/dx, α, the wall
@@ -561,9 +564,12 @@ impl Case {
         s.h_over_dx.unwrap_or(s.kind.default_h_over_dx(self.tank.shape.dim()))
     }
 
-    /// The wall layers the kernel's support 2h spans, ⌈2h/dx⌉: the fewest a tank may have.
+    /// The wall layers the kernel's support reaches, ⌈2h/dx − 1⌉: the fewest a tank may have.
+    /// The fluid's first lattice layer lies half a spacing inside the wall face and wall layer k
+    /// half a spacing less than k outside it, k spacings from that fluid; the support 2h reaches
+    /// the layers closer than 2h.
     pub fn support_layers(&self) -> u32 {
-        (2.0 * self.h_over_dx() - 1e-9).ceil() as u32
+        (2.0 * self.h_over_dx() - 1.0 - 1e-9).ceil() as u32
     }
 
     /// Whether (x, z) lies strictly inside a 3-D tank's plan.

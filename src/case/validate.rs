@@ -241,7 +241,7 @@ impl Case {
             return err(
                 "tank.wall_layers",
                 format!(
-                    "{wall_layers} layers are too few: the support radius 2h = {:.2} dx needs at least {layers_needed}",
+                    "{wall_layers} layers are too few: the support radius 2h = {:.2} dx reaches {layers_needed} layers from the fluid half a spacing inside the wall",
                     2.0 * h_over_dx
                 ),
             );

@@ -117,7 +117,7 @@ fn bad_cases_are_refused_with_the_field_named() {
             p.replace("free_surface_beta = 0.95", "free_surface_beta = 1.5"),
             "scheme.free_surface_beta",
         ),
-        ("too few wall layers", p.replace("wall_layers = 3", "wall_layers = 2"), "tank.wall_layers"),
+        ("too few wall layers", p.replace("wall_layers = 3", "wall_layers = 1"), "tank.wall_layers"),
         ("sinusoid without omega", p.replace("omega = 5.311", ""), "excitation.omega"),
         ("negative viscosity", p.replace("viscosity = 1.0e-3", "viscosity = -1.0"), "fluid.viscosity"),
         (
