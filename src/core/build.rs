@@ -3,7 +3,7 @@
 //! so that each pass's bindings are declared once, in its WGSL (docs/passes.md): per pass
 //! shader `NAME.wgsl` its table `pub const NAME: Shader` (upper case) — source, `#import`s,
 //! compute entry points, bindings — and `pub mod name` with the struct of its bindings that the
-//! twin `src/core/passes/name.rs` takes; `ALL`; `names`, the names fields are bound by; and
+//! twin `src/core/passes/<name>.rs` takes; `ALL`; `names`, the names fields are bound by; and
 //! `SHARED`, the modules `#import` pulls in by name. A shader whose `#dimensions` line leaves out
 //! this build's dimension gets none of these. A shader naga cannot parse or validate, or a
 //! binding the twins have no type for, stops the build with its file and line.
