@@ -75,7 +75,7 @@ fn above_acoustic_limit((case, r): (&Case, &Resolved), ratio: f64) -> Option<Str
 /// The report `check` prints; `gpu_adapter`: also open the adapter and check its limits (an
 /// adapter that cannot be opened comes back beside the report, for exit status 3).
 pub fn check(loaded: &LoadedCase, gpu_adapter: Option<Option<&str>>) -> Result<(String, Option<String>), String> {
-    let (case, r) = (&loaded.case, &loaded.resolved);
+    let (case, r) = (&loaded.case, &loaded.resolved());
     let forcing = Forcing::from_case(case).map_err(|e| e.to_string())?;
     let core = crate::cores::of(case);
     let layout = core.layout(case);

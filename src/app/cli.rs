@@ -45,12 +45,14 @@ impl Backend {
 
 #[derive(Subcommand)]
 enum Study {
-    /// Run CASE at dx/k for each k and compare the wave heights and wall loads with the finest.
+    /// Run CASE at dx/k for each k and give every design quantity with its discretisation
+    /// error (observed order, Richardson extrapolation, GCI) at the finest level.
     Spacing {
         /// The case file (TOML) to refine.
         #[arg(value_name = "CASE")]
         case: PathBuf,
-        /// Refinement factors k: each run at spacing dx/k, h scaled, a fixed dt scaled by 1/k.
+        /// Refinement factors k, increasing: each level at spacing dx/k with h/dx kept, a fixed
+        /// dt scaled by 1/k (a "cfl" dt resolved at each level), the output intervals in time kept.
         #[arg(long, value_delimiter = ',', default_value = "1,2,4")]
         factors: Vec<u32>,
         /// Output directory (default: the case's output.directory + "-spacing").
@@ -65,6 +67,10 @@ enum Study {
         /// Replace the run files of earlier studies in the output directory.
         #[arg(long)]
         force: bool,
+        /// Continue the study in the output directory (interrupted, or with a failed level
+        /// removed): completed levels are kept, an interrupted level resumes from its checkpoint.
+        #[arg(long, conflicts_with = "force")]
+        resume: bool,
         /// Print nothing but errors and warnings.
         #[arg(long)]
         quiet: bool,
@@ -555,21 +561,20 @@ fn cmd_bench(
 
 /// `sloshsph study spacing CASE`.
 fn cmd_study(study: Study) -> ExitCode {
-    let Study::Spacing { case, factors, out, backend, set, force, quiet } = study;
+    let Study::Spacing { case, factors, out, backend, set, force, resume, quiet } = study;
     let loaded = match load_case(&case, &set) {
         Ok(l) => l,
         Err(code) => return code,
     };
-    if factors.is_empty() || factors.contains(&0) {
-        return fail(exit::BAD_INPUT, "--factors must be positive integers, e.g. 1,2,4");
+    if let Err(e) = crate::study::levels::check_factors(&factors) {
+        return fail(exit::BAD_INPUT, e);
     }
-    if let Some(k) = factors.iter().enumerate().find_map(|(i, k)| factors[..i].contains(k).then_some(k)) {
-        return fail(exit::BAD_INPUT, format!("--factors names {k} twice: each factor is one run, give each once"));
-    }
-    // Input errors (a refined case that is not valid) before anything runs.
+    // Input errors (a level that is not a valid case) before anything runs.
+    let mut levels = Vec::with_capacity(factors.len());
     for &k in &factors {
-        if let Err(e) = crate::study::refine(&loaded.case, k) {
-            return fail(exit::BAD_INPUT, e);
+        match crate::study::levels::level(&loaded, k) {
+            Ok(l) => levels.push((k, l)),
+            Err(e) => return fail(exit::BAD_INPUT, e),
         }
     }
     let backend = match backend {
@@ -581,22 +586,55 @@ fn cmd_study(study: Study) -> ExitCode {
     };
     let out = out.unwrap_or_else(|| PathBuf::from(format!("{}-spacing", loaded.case.output.directory)));
     let code = |e: crate::exit::RunError| fail(e.exit_code(), e);
-    let mut owner = match crate::run_dir::RunDir::create(&out, force) {
+    let owner = if resume { crate::run_dir::RunDir::open(&out) } else { crate::run_dir::RunDir::create(&out, force) };
+    let mut owner = match owner {
         Ok(o) => o,
         Err(e) => return code(e),
     };
-    let stage = match crate::staging::Staging::new(&mut owner) {
-        Ok(s) => s,
-        Err(e) => return code(e),
-    };
-    if let Err(e) = crate::study::spacing(&loaded, &factors, &out, &backend, force, quiet, stage.path()) {
-        return fail(exit::FAILED, e);
+    install_signal_handler();
+    let opts = crate::study::StudyOptions { factors, out, backend, force, quiet, resume };
+    match crate::study::spacing(&loaded, &levels, &opts, &mut owner) {
+        Ok(end) => study_end(&end, &opts, &case, &set),
+        Err(e) => code(e),
     }
-    match stage.publish(&mut owner) {
-        Ok(_) => {
-            crate::say!("wrote {}", out.join("spacing.md").display());
+}
+
+/// What a study says at its end, and its exit code.
+fn study_end(
+    end: &crate::study::StudyEnd,
+    opts: &crate::study::StudyOptions,
+    case: &std::path::Path,
+    set: &[String],
+) -> ExitCode {
+    use crate::study::StudyEnd;
+    let table = opts.out.join("spacing.md");
+    match end {
+        StudyEnd::Completed => {
+            crate::say!("wrote {}", table.display());
             ExitCode::SUCCESS
         }
-        Err(e) => code(e),
+        StudyEnd::Failed(ks) => {
+            let names: Vec<String> = ks.iter().map(|k| format!("dx/{k}")).collect();
+            fail(
+                exit::FAILED,
+                format!(
+                    "level {} failed (its run directory says why); the other levels are kept and in the table: {}",
+                    names.join(", "),
+                    table.display()
+                ),
+            )
+        }
+        StudyEnd::Interrupted(k) => {
+            let sets: String = set.iter().map(|s| format!(" --set {s}")).collect();
+            let f: Vec<String> = opts.factors.iter().map(u32::to_string).collect();
+            crate::note!(
+                "study interrupted at level dx/{k}: the levels before it are kept (table so far: {}); continue with: sloshsph study spacing {} --factors {}{sets} --out {} --resume",
+                table.display(),
+                case.display(),
+                f.join(","),
+                opts.out.display()
+            );
+            ExitCode::from(exit::INTERRUPTED)
+        }
     }
 }

@@ -92,6 +92,17 @@ impl RunSeries {
         row.particle_force_left.unwrap_or(row.force_left)
     }
 
+    /// The right-wall load of a row, as `load_left`.
+    pub fn load_right(row: &TimeseriesRow) -> f64 {
+        row.particle_force_right.unwrap_or(row.force_right)
+    }
+
+    /// The base shear of a 2-D row: Σ Fx over the walls where the scheme measures it, else the
+    /// difference of the side-wall pressure integrals (as the design quantities take it).
+    pub fn base_shear(row: &TimeseriesRow) -> f64 {
+        row.base_shear.unwrap_or(row.force_right - row.force_left)
+    }
+
     /// The static load ρgH²/2.
     fn static_load(&self) -> f64 {
         let c = &self.case;
@@ -147,9 +158,10 @@ impl RunSeries {
         ))
     }
 
-    /// A short name: the case and its scheme.
+    /// A short name: the case and its scheme, and the level of a spacing study's run.
     pub fn label(&self) -> String {
-        format!("{} ({})", self.case.name, self.case.scheme.kind.name())
+        let level = crate::study::record::level_of(&self.dir).map_or(String::new(), |l| format!(", dx/{}", l.level.k));
+        format!("{} ({}{level})", self.case.name, self.case.scheme.kind.name())
     }
 }
 

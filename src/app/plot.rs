@@ -76,6 +76,8 @@ pub enum Mark {
     Stroke(Stroke, u32),
     Circle,
     Square,
+    /// A filled square in the colour, lightened as a band is.
+    Fill,
 }
 
 /// One entry of a legend.
@@ -159,6 +161,9 @@ pub fn with_legend<'a>(
                 Mark::Circle => bottom.draw(&Circle::new((x + 14, y), 5, c.filled())).map_err(e)?,
                 Mark::Square => {
                     bottom.draw(&Rectangle::new([(x + 9, y - 5), (x + 19, y + 5)], c.stroke_width(2))).map_err(e)?
+                }
+                Mark::Fill => {
+                    bottom.draw(&Rectangle::new([(x, y - 6), (x + 28, y + 6)], c.mix(0.25).filled())).map_err(e)?
                 }
             }
             bottom.draw_text(&entry.label, &font, (x + LEGEND_SAMPLE as i32, y - 8)).map_err(e)?;
@@ -335,6 +340,66 @@ pub fn lines(fig: &Figure, series: &[Line], y_range_from: f64) -> Result<(), Str
             }
             .map_err(|e| e.to_string())?;
         }
+    }
+    root.present().map_err(|e| format!("cannot write {}: {e}", fig.path.display()))
+}
+
+/// A band between two curves, e.g. a value ± its error estimate: (x, low, high).
+pub struct Band<'a> {
+    pub label: &'a str,
+    pub points: Vec<(f64, f64, f64)>,
+    pub color: RGBColor,
+}
+
+/// Lines through discrete values (each point marked) over a shaded band, the legend under the
+/// plot; the axes span the lines and the band. The band is split where it has no finite bounds.
+pub fn marked_lines_with_band(fig: &Figure, band: &Band, series: &[Line]) -> Result<(), String> {
+    ensure_font();
+    let band_pts = band.points.iter().flat_map(|&(x, lo, hi)| [(x, lo), (x, hi)]);
+    let (x0, x1, y0, y1) = bounds(series.iter().flat_map(|s| s.points.iter().copied()).chain(band_pts));
+    let root = BitMapBackend::new(fig.path, (1100, 560)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let area = with_note(&root, fig.note)?;
+    let mut legend = vec![LegendEntry { label: band.label.to_string(), color: band.color, mark: Mark::Fill }];
+    legend.extend(series.iter().filter(|s| s.points.iter().any(|p| p.1.is_finite())).map(|s| LegendEntry {
+        label: s.label.to_string(),
+        color: s.color,
+        mark: Mark::Stroke(s.stroke, 2),
+    }));
+    let area = with_legend(&area, &legend)?;
+    let mut chart = ChartBuilder::on(&area)
+        .caption(fig.title, ("sans-serif", 22))
+        .margin(14)
+        .x_label_area_size(44)
+        .y_label_area_size(78)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(|e| e.to_string())?;
+    draw_mesh(&mut chart, fig, (x1 - x0, y1 - y0))?;
+    let finite = |p: &(f64, f64, f64)| p.1.is_finite() && p.2.is_finite();
+    for run in band.points.split(|p| !finite(p)).filter(|r| !r.is_empty()) {
+        let mut outline: Vec<(f64, f64)> = run.iter().map(|p| (p.0, p.2)).collect();
+        outline.extend(run.iter().rev().map(|p| (p.0, p.1)));
+        if run.len() == 1 {
+            // One window alone: a bar of the band's height, a little wide.
+            let (x, lo, hi) = run[0];
+            let w = 0.08 * (x1 - x0);
+            outline = vec![(x - w, lo), (x + w, lo), (x + w, hi), (x - w, hi)];
+        }
+        chart
+            .draw_series(std::iter::once(Polygon::new(outline, band.color.mix(0.25).filled())))
+            .map_err(|e| e.to_string())?;
+    }
+    for s in series {
+        let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(|p| p.1.is_finite()).collect();
+        let style = s.color.stroke_width(2);
+        match dash_of(s.stroke) {
+            None => chart.draw_series(LineSeries::new(pts.iter().copied(), style)).map(|_| ()),
+            Some((on, off)) => {
+                chart.draw_series(DashedLineSeries::new(pts.iter().copied(), on, off, style)).map(|_| ())
+            }
+        }
+        .map_err(|e| e.to_string())?;
+        chart.draw_series(pts.iter().map(|&p| Circle::new(p, 4, s.color.filled()))).map_err(|e| e.to_string())?;
     }
     root.present().map_err(|e| format!("cannot write {}: {e}", fig.path.display()))
 }

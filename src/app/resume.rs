@@ -42,7 +42,7 @@ pub fn plan(dir: &Path, overrides: &[String]) -> Result<ResumePlan, RunError> {
         return Err(bad(format!("{name}: dt {} does not match its case's dt {original_dt}", header.dt)));
     }
     let loaded = changed_case(&header, overrides)?;
-    let (case, r) = (&loaded.case, &loaded.resolved);
+    let (case, r) = (&loaded.case, &loaded.resolved());
     if r.dt.to_bits() != header.dt.to_bits() {
         return Err(bad(format!(
             "these overrides change the time step from {} s to {} s (dt = \"cfl\" follows c0 = √(γB/ρ0)); the checkpoint's step {} is t = step · dt only at {} s: add --set time.dt={} to keep it",

@@ -192,7 +192,7 @@ impl<'a> Run<'a> {
         history: History,
         record_hash: Option<u64>,
     ) -> Self {
-        let (case, r) = (&loaded.case, &loaded.resolved);
+        let (case, r) = (&loaded.case, &loaded.resolved());
         let mut sim = sim;
         let probe_steps = ProbeSteps::of_run(case);
         sim.set_probe_steps(probe_steps);
@@ -245,7 +245,7 @@ impl<'a> Run<'a> {
     fn go(mut self, n: u64) -> Result<Summary, RunError> {
         self.first_step = n;
         self.backend_note = self.sim.note().map(crate::auto_note::note);
-        let (case, r, layout) = (&self.loaded.case, &self.loaded.resolved, self.sim.layout());
+        let (case, r, layout) = (&self.loaded.case, &self.loaded.resolved(), self.sim.layout());
         self.say(format!(
             "case {} ({}): {} fluid + {} wall = {} particles, h = {:.4} m, dt = {:.3e} s, {} steps, acoustic CFL c0·dt/h = {:.3} (c0 = {:.2} m/s), backend {}",
             case.name,
@@ -314,7 +314,7 @@ impl<'a> Run<'a> {
 
     /// The step loop from step `n`.
     fn steps(&mut self, mut n: u64, started: &Instant) -> Result<Outcome, RunError> {
-        let (case, r) = (&self.loaded.case, &self.loaded.resolved);
+        let (case, r) = (&self.loaded.case, &self.loaded.resolved());
         let steps = r.steps;
         let progress = Progress::new(self.opts.quiet, self.first_step, steps, case.time.end);
         let mut last_report = Instant::now();
@@ -326,7 +326,7 @@ impl<'a> Run<'a> {
             let end = self.batch_end(n);
             // The state at the start of each batch is kept (on the host), so that a failure
             // inside the batch can leave the last good state behind as the checkpoint.
-            let state = match step_state(self.sim.as_mut(), &self.loaded.resolved, n) {
+            let state = match step_state(self.sim.as_mut(), &self.loaded.resolved(), n) {
                 Ok(s) => s,
                 Err(m) => break Outcome::Failed(m),
             };
@@ -341,7 +341,7 @@ impl<'a> Run<'a> {
             // Snapshots every snapshot interval, and at the run's last step whatever the interval
             // (so that the final state is always there, also when time.end is not a multiple).
             let last = end - 1;
-            if self.loaded.resolved.snapshot_every.is_some_and(|k| last.is_multiple_of(k) || end == steps) {
+            if self.loaded.resolved().snapshot_every.is_some_and(|k| last.is_multiple_of(k) || end == steps) {
                 self.write_snapshot(last)?;
             }
             n = end;
@@ -357,7 +357,7 @@ impl<'a> Run<'a> {
     /// The end of the batch from step `n`: at most `batch_len` steps, ending at the next
     /// snapshot step (so that its state can be read) and at the next checkpoint step.
     fn batch_end(&self, n: u64) -> u64 {
-        let (case, r) = (&self.loaded.case, &self.loaded.resolved);
+        let (case, r) = (&self.loaded.case, &self.loaded.resolved());
         let mut end = r.steps.min(n + self.batch_len());
         if let Some(k) = r.snapshot_every {
             let next = n.div_ceil(k) * k;
@@ -374,7 +374,7 @@ impl<'a> Run<'a> {
     /// Feeds the probes of the batch from step `n` to the time window and writes the output
     /// rows whose window is complete.
     fn record(&mut self, n: u64, batch: &[StepProbes]) -> Result<(), String> {
-        let r = &self.loaded.resolved;
+        let r = &self.loaded.resolved();
         let every = r.output_every;
         for (i, probes) in batch.iter().enumerate() {
             let step = n + i as u64;
@@ -410,7 +410,7 @@ impl<'a> Run<'a> {
         Ok(Outcome::Failed(format!(
             "{e}. The last good state (step {}, t = {:.4} s) is in {}: `sloshsph run --resume {} --set KEY=VALUE` continues from it with a changed case",
             header.step,
-            self.loaded.resolved.time_of(header.step),
+            self.loaded.resolved().time_of(header.step),
             path.display(),
             self.opts.out_dir.display()
         )))
@@ -424,7 +424,7 @@ impl<'a> Run<'a> {
         if n >= steps || !(stop || (ck_every > 0 && n.is_multiple_of(ck_every))) {
             return Ok(None);
         }
-        let state = match step_state(self.sim.as_mut(), &self.loaded.resolved, n) {
+        let state = match step_state(self.sim.as_mut(), &self.loaded.resolved(), n) {
             Ok(s) => s,
             Err(m) => return Ok(Some(Outcome::Failed(m))),
         };
@@ -436,7 +436,7 @@ impl<'a> Run<'a> {
         }
         self.say(format!(
             "interrupted at step {n} (t = {:.4} s): checkpoint written; continue with --resume {}",
-            self.loaded.resolved.time_of(n),
+            self.loaded.resolved().time_of(n),
             self.opts.out_dir.display()
         ));
         Ok(Some(Outcome::Interrupted))
@@ -451,7 +451,7 @@ impl<'a> Run<'a> {
         let load = |r: std::ops::Range<usize>| pw[r].iter().sum::<f64>() * dx;
         let hs = &self.housner;
         let slope = pd.surface.slope;
-        let dim = self.loaded.resolved.dim;
+        let dim = self.loaded.resolved().dim;
         let loads = BaseLoads::of(dim, &pd.wall_force);
         let at = |g: usize, c: Component| wall_loads::at(dim, g, c);
         self.ts.row(&TimeseriesRow {
@@ -500,7 +500,7 @@ impl<'a> Run<'a> {
         }
         let depth = self.loaded.case.fluid.depth;
         let three_d = self.loaded.case.tank.shape.dim() == 3;
-        for (gauge, (&y, &[x, z])) in pd.gauges.iter().zip(&self.loaded.resolved.gauge_points).enumerate() {
+        for (gauge, (&y, &[x, z])) in pd.gauges.iter().zip(&self.loaded.resolved().gauge_points).enumerate() {
             let z = three_d.then_some(z);
             self.gs.row(&GaugeRow { step: pd.step, t: pd.t, gauge, x, z, eta: y as f64 - depth })?;
         }
@@ -528,7 +528,7 @@ impl<'a> Run<'a> {
             case_file: self.loaded.file.clone(),
             overrides: self.loaded.overrides.clone(),
             case: self.loaded.case.pinned(),
-            dt: self.loaded.resolved.dt,
+            dt: self.loaded.resolved().dt,
             step,
             n_particles: self.sim.layout().particles() as u64,
             window: h.window.samples(),
@@ -563,9 +563,9 @@ impl<'a> Run<'a> {
             threads: self.opts.threads,
             resolved: *r,
             counts: Counts { fluid: layout.n_fluid, wall: layout.n_wall, total: layout.particles() },
-            steps_planned: self.loaded.resolved.steps,
+            steps_planned: self.loaded.resolved().steps,
             steps_done: sim.step(),
-            t_end: self.loaded.resolved.time_of(sim.step()),
+            t_end: self.loaded.resolved().time_of(sim.step()),
             wall_seconds: wall,
             // Only the steps this process ran (a resumed run starts at its checkpoint's step).
             particle_steps_per_second: ((sim.step() - self.first_step) as f64 * layout.particles() as f64)
@@ -642,7 +642,7 @@ impl<'a> Run<'a> {
             let path = self.dir.claim(name)?;
             crate::run_dir::write_atomic(&path, text.as_bytes())?;
         }
-        let t = self.loaded.resolved.time_of(step);
+        let t = self.loaded.resolved().time_of(step);
         let index = &mut self.history.vtk_index;
         index.push((t, fluid_name, walls_name));
         let fluid: Vec<(f64, String)> = index.iter().map(|(t, f, _)| (*t, f.clone())).collect();

@@ -246,6 +246,12 @@ impl RunDir {
         self.manifest.run_id
     }
 
+    /// The run id in the manifest of `dir`, read without the lock (None: no manifest). A
+    /// resumed run keeps its id; a run started afresh in the directory gets a new one.
+    pub fn run_id_of(dir: &Path) -> Result<Option<u64>, RunError> {
+        Ok(read_manifest(dir)?.map(|m| m.run_id))
+    }
+
     /// Whether the run wrote `rel`.
     pub fn wrote(&self, rel: &str) -> bool {
         self.manifest.files.contains(rel)

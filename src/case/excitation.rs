@@ -48,7 +48,7 @@ impl Forcing {
             ExcitationKind::Sinusoid => Forcing::Sinusoid {
                 amplitude: e.amplitude.unwrap_or(0.0),
                 omega: e.omega.unwrap_or(0.0),
-                start: case.time.settling,
+                start: e.start_time(&case.time),
                 duration: e.duration.unwrap_or(f64::INFINITY),
             },
             ExcitationKind::Record => {
@@ -56,7 +56,7 @@ impl Forcing {
                 Forcing::Record {
                     record: Arc::new(record),
                     scale: e.scale.unwrap_or(1.0),
-                    start: e.start.unwrap_or(case.time.settling),
+                    start: e.start_time(&case.time),
                 }
             }
         })

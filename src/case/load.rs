@@ -10,17 +10,19 @@ use crate::validate::{MAX_CASE_BYTES, f32_representable};
 use serde::Deserialize;
 use std::path::Path;
 
-/// A valid case together with its source, so later errors can point at lines, and the
-/// parameters derived from it.
+/// A valid case together with its source, so later errors can point at lines. Its parameters
+/// are derived from the case wherever they are needed (`resolved`): nothing stores parameters
+/// that could belong to another case.
 #[derive(Clone, Debug)]
 pub struct LoadedCase {
     pub case: Case,
-    /// What the case resolves to (dt, h, the step counts, …), computed once.
-    pub resolved: Resolved,
     pub file: String,
     pub text: String,
     /// The `--set` overrides applied, as given.
     pub overrides: Vec<String>,
+    /// The directory of the case file, which its record paths are relative to (None: a text of
+    /// no file).
+    dir: Option<std::path::PathBuf>,
 }
 
 impl Case {
@@ -33,31 +35,33 @@ impl Case {
             field: String::new(),
             message: format!("cannot read the case file: {e}"),
         })?;
-        let mut loaded = Self::from_text(&file, &text, overrides)?;
-        // A record path is relative to the case file; keep it absolute from here on.
-        let c = &mut loaded.case;
-        for e in std::iter::once(&mut c.excitation).chain(c.excitation_y.as_mut()).chain(c.excitation_z.as_mut()) {
-            if let Some(f) = e.file.clone() {
-                let p = Path::new(&f);
-                if p.is_relative() {
-                    let base = path.parent().unwrap_or(Path::new("."));
-                    let joined = base.join(p);
-                    // Absolute, so that a checkpoint resumed from another directory finds the same file.
-                    let abs = std::path::absolute(&joined).unwrap_or(joined);
-                    e.file = Some(abs.display().to_string());
-                }
-            }
+        Self::from_source(&file, &text, overrides, Some(path.parent().unwrap_or(Path::new("."))))
+    }
+
+    /// Parses, overrides and validates `text`, read from `file` in directory `dir` (None: a
+    /// text of no file, whose record paths stay as written); reads its records.
+    fn from_source(file: &str, text: &str, overrides: &[String], dir: Option<&Path>) -> Result<LoadedCase, CaseError> {
+        let mut case = Self::valid(file, text, overrides)?;
+        if let Some(dir) = dir {
+            absolute_records(&mut case, dir);
         }
+        let mut loaded = LoadedCase::new(case, file, text, overrides);
+        loaded.dir = dir.map(Path::to_path_buf);
         loaded.check_record()?;
         Ok(loaded)
     }
 
     /// Parses `text` (named `file` in messages), applies `KEY=VALUE` overrides, validates.
     pub fn from_text(file: &str, text: &str, overrides: &[String]) -> Result<LoadedCase, CaseError> {
+        Ok(LoadedCase::new(Self::valid(file, text, overrides)?, file, text, overrides))
+    }
+
+    /// The case `text` with the overrides applied, validated; errors name the file and line.
+    fn valid(file: &str, text: &str, overrides: &[String]) -> Result<Case, CaseError> {
         let case = Self::parse(file, text, overrides)?;
         let named = Named { file, text, overrides };
         case.validate().map_err(|(field, message): (String, String)| named.error(&field, message))?;
-        Ok(LoadedCase::new(case, file, text, overrides))
+        Ok(case)
     }
 
     /// Deserialises `text` and applies the overrides one by one, each checked against the schema.
@@ -91,11 +95,37 @@ impl Case {
     }
 }
 
+/// A record path is relative to the case file's directory `dir`; kept absolute from here on,
+/// so that a checkpoint resumed from another directory finds the same file.
+fn absolute_records(c: &mut Case, dir: &Path) {
+    for e in std::iter::once(&mut c.excitation).chain(c.excitation_y.as_mut()).chain(c.excitation_z.as_mut()) {
+        if let Some(f) = e.file.clone() {
+            let p = Path::new(&f);
+            if p.is_relative() {
+                let joined = dir.join(p);
+                let abs = std::path::absolute(&joined).unwrap_or(joined);
+                e.file = Some(abs.display().to_string());
+            }
+        }
+    }
+}
+
 impl LoadedCase {
     /// A valid case with its source (the text its errors point into) and overrides.
     pub fn new(case: Case, file: &str, text: &str, overrides: &[String]) -> Self {
-        let resolved = Resolved::of(&case);
-        LoadedCase { case, resolved, file: file.to_string(), text: text.to_string(), overrides: overrides.to_vec() }
+        let (file, text, overrides) = (file.to_string(), text.to_string(), overrides.to_vec());
+        LoadedCase { case, file, text, overrides, dir: None }
+    }
+
+    /// What the case resolves to (dt, h, the step counts, …), derived from it (`Resolved::of`).
+    pub fn resolved(&self) -> Resolved {
+        Resolved::of(&self.case)
+    }
+
+    /// The same file and text loaded with `overrides` instead of this case's: validated, its
+    /// records read and its parameters resolved afresh, as `Case::load` would.
+    pub fn with_overrides(&self, overrides: &[String]) -> Result<LoadedCase, CaseError> {
+        Case::from_source(&self.file, &self.text, overrides, self.dir.as_deref())
     }
 
     /// Reads the record of every `kind = "record"` component, turning its errors into case errors.
@@ -171,7 +201,7 @@ mod tests {
     fn paper_case_loads() {
         let l = Case::from_text("paper", PAPER, &[]).unwrap();
         let c = &l.case;
-        assert!((l.resolved.h - 0.026).abs() < 1e-12);
+        assert!((l.resolved().h - 0.026).abs() < 1e-12);
         assert_eq!(c.tank.width, 1.0);
         assert_eq!(c.fluid.depth, 0.5);
         assert_eq!(c.particles.spacing, 0.02);
@@ -179,7 +209,7 @@ mod tests {
 
     #[test]
     fn override_changes_value_and_is_validated() {
-        let c = Case::from_text("paper", PAPER, &["time.end=3.0".into()]).unwrap().case;
+        let c = Case::from_text("paper", PAPER, &["time.end=3.0".into()]).unwrap().case.clone();
         assert_eq!(c.time.end, 3.0);
         let e = Case::from_text("paper", PAPER, &["particles.spacing=-1".into()]).unwrap_err();
         assert_eq!(e.field, "particles.spacing");
@@ -199,7 +229,7 @@ mod tests {
             let (c, p) = (&l.case, l.case.pinned());
             assert_eq!((c.h_over_dx(), c.wall_layers()), (h, layers));
             assert_eq!((p.scheme.h_over_dx, p.tank.wall_layers, p.scheme.alpha_pi), (Some(h), Some(layers), Some(0.0)));
-            assert_eq!(Resolved::of(&p).dt.to_bits(), l.resolved.dt.to_bits());
+            assert_eq!(Resolved::of(&p).dt.to_bits(), l.resolved().dt.to_bits());
         }
     }
 

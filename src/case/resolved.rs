@@ -26,8 +26,9 @@ pub struct Resolved {
     pub output_every: u64,
     /// Steps between two snapshots; None when snapshots are off.
     pub snapshot_every: Option<u64>,
-    /// When the shaking starts, s: a record's `excitation.start`, otherwise the end of the
-    /// settling (with no excitation too: the motion after the settling is the run's own).
+    /// When the shaking starts, s: the earliest start of the components that shake, x, y or z
+    /// (`Excitation::start_time`: a record's `start`, otherwise the end of the settling); with
+    /// no excitation the end of the settling (the motion after it is the run's own).
     pub excitation_start: f64,
     /// The wave gauges' (x, z): one half a spacing inside each side wall (at the first fluid
     /// column; in 3-D on the line z = depth_z/2 through the tank's axis, where the walls face
@@ -82,10 +83,7 @@ impl Resolved {
 
 /// When the shaking starts (see `Resolved::excitation_start`).
 fn excitation_start(c: &Case) -> f64 {
-    match c.excitation.kind {
-        ExcitationKind::Record => c.excitation.start.unwrap_or(c.time.settling),
-        ExcitationKind::None | ExcitationKind::Sinusoid => c.time.settling,
-    }
+    c.first_shaking().map_or(c.time.settling, |(_, _, start)| start)
 }
 
 /// The speed of sound that bounds the time step, c₀ = √(γB/ρ0).

@@ -519,9 +519,32 @@ impl Case {
         v.extend(self.excitation_z.as_ref().map(|e| ("excitation_z", e)));
         v
     }
+
+    /// The component that shakes first (its table's name, the table and its start, s); None
+    /// when no component shakes. Ties go to x, then y, then z.
+    pub fn first_shaking(&self) -> Option<(&'static str, &Excitation, f64)> {
+        self.excitations()
+            .into_iter()
+            .filter(|(_, e)| e.kind != ExcitationKind::None)
+            .map(|(prefix, e)| (prefix, e, e.start_time(&self.time)))
+            .fold(None, |first, c| match first {
+                Some(f) if f.2 <= c.2 => Some(f),
+                _ => Some(c),
+            })
+    }
 }
 
 impl Excitation {
+    /// When this component starts to shake, s: a record's `start` (default: the end of the
+    /// settling); a sinusoid starts at the end of the settling. The one statement of the rule,
+    /// for x, y and z alike (the forcing, the resolved start, the warnings read it here).
+    pub fn start_time(&self, time: &Time) -> f64 {
+        match self.kind {
+            ExcitationKind::Record => self.start.unwrap_or(time.settling),
+            ExcitationKind::None | ExcitationKind::Sinusoid => time.settling,
+        }
+    }
+
     /// Reads the record file this excitation names, in its format and units (for a record case).
     pub fn read_record(&self) -> Result<crate::records::Record, crate::records::RecordError> {
         use crate::records::{Record, RecordFormat, Units};

@@ -359,10 +359,11 @@ impl Case {
 
     /// One component of the excitation, its fields named under `prefix`.
     fn check_axis(&self, prefix: &str, e: &Excitation) -> Result<(), (String, String)> {
-        let t = &self.time;
-        // Checked for every kind: a start of NaN, ∞ or before t = 0 is never meant.
-        let start = e.start.unwrap_or(t.settling);
-        if !(start.is_finite() && start >= 0.0) {
+        // The field as written, checked for every kind: a start of NaN, ∞ or before t = 0 is
+        // never meant (when it applies: `Excitation::start_time`).
+        if let Some(start) = e.start
+            && !(start.is_finite() && start >= 0.0)
+        {
             return err(&format!("{prefix}.start"), format!("{start} is not allowed: must be a finite time ≥ 0 s"));
         }
         match e.kind {

@@ -40,19 +40,20 @@ impl Case {
             .collect()
     }
 
-    /// A run that ends before its excitation starts.
+    /// A run that ends before its excitation starts (the first component that shakes).
     fn settling_only_warning(&self) -> Option<(String, String)> {
-        let (t, e) = (&self.time, &self.excitation);
-        let start = match e.kind {
-            ExcitationKind::None => return None,
-            ExcitationKind::Sinusoid => ("time.settling", t.settling),
-            ExcitationKind::Record => ("excitation.start", e.start.unwrap_or(t.settling)),
+        let t = &self.time;
+        let (prefix, e, at) = self.first_shaking()?;
+        let field = match e.kind {
+            ExcitationKind::Record => format!("{prefix}.start"),
+            ExcitationKind::None | ExcitationKind::Sinusoid => "time.settling".to_string(),
         };
+        let start = (field, at);
         if start.1 < t.end {
             return None;
         }
         Some((
-            start.0.to_string(),
+            start.0.clone(),
             format!(
                 "the excitation starts at {} s, not before time.end = {} s: this run is settling only, \
                  with no shaking. For a short run with shaking shorten {} (e.g. --set {}={}); to settle \
@@ -72,7 +73,7 @@ impl LoadedCase {
     /// ignore a Courant number under a fixed dt.
     pub fn warnings(&self) -> Vec<String> {
         let c = &self.case;
-        let r = &self.resolved;
+        let r = &self.resolved();
         let mut w = Vec::new();
         let written = |key: &str| {
             line_of_key(&self.text, key).is_some_and(|l| {

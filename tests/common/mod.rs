@@ -30,7 +30,7 @@ pub fn params(
     probes: sloshsph2d::shared::params::ProbeLayout,
 ) -> sloshsph2d::shared::params::SimParams {
     let kernel = sloshsph2d::schemes::of_kind(l.case.scheme.kind).kernel;
-    sloshsph2d::shared::params::SimParams::new((&l.case, &l.resolved), kernel, grid, n, probes)
+    sloshsph2d::shared::params::SimParams::new((&l.case, &l.resolved()), kernel, grid, n, probes)
 }
 
 /// A case from its text and `--set` overrides (the test's own shipped case).

@@ -78,7 +78,7 @@ fn random_particles(n: usize, seed: u64, scheme: Scheme, reach: u32) -> Particle
     let vel: Vec<Vector> = (0..n)
         .map(|i| if kind[i] == KIND_WALL { Vector::ZERO } else { vector3(r.next() - 0.5, r.next() - 0.5, r.next() - 0.5) })
         .collect();
-    let grid = GridGeometry::reaching([0.0; DIM], [side as f64 + 0.3; DIM], 2.0 * l.resolved.h, reach);
+    let grid = GridGeometry::reaching([0.0; DIM], [side as f64 + 0.3; DIM], 2.0 * l.resolved().h, reach);
     let watched: Vec<u32> = (0..n as u32).filter(|i| i % 5 == 4).take(40).collect();
     let face_pts = watched.iter().map(|_| point(&mut r)).collect();
     let gauge_x = [0.1 + 0.2 * side, 0.1 + 0.5 * side, 0.1 + 0.9 * side];
@@ -91,7 +91,7 @@ fn random_particles(n: usize, seed: u64, scheme: Scheme, reach: u32) -> Particle
         gauge_top: 0.1 + side as f64,
         gauge_step: 0.01,
     };
-    let mut p = SimParams::new((&l.case, &l.resolved), scheme.kernel, &grid, n, layout);
+    let mut p = SimParams::new((&l.case, &l.resolved()), scheme.kernel, &grid, n, layout);
     p.tank_width = 0.1 + 0.5 * side;
     p.tank_height = 0.1 + 0.5 * side;
     // 3-D: a box with its faces inside the cloud (every wall group gets particles).

@@ -189,6 +189,15 @@ pub fn report(run_dir: &Path, stage: &Path) -> Result<Written, String> {
         summary["status"],
         summary["backend"]
     );
+    if let Some(l) = crate::study::record::level_of(run_dir) {
+        let _ = writeln!(
+            r.md,
+            "This run is {} of the spacing study in `{}`: the study's table of every level, with each quantity's discretisation error, is `{}`.\n",
+            l.name(),
+            l.study_dir.display(),
+            l.table().display()
+        );
+    }
     let left_out_at = r.md.len();
     let _ = writeln!(r.md, "| quantity | value |\n|---|---|");
     let released_column = r.case.excitation.kind == ExcitationKind::None && !r.case.fluid.blocks.is_empty();

@@ -273,23 +273,10 @@ fn si_scale<'a>(values: impl Iterator<Item = &'a f64>, unit: &str) -> (f64, Stri
     }
 }
 
-/// The windows of the peaks table: each whole forcing period of a sinusoid (up to its duration
-/// and the run's end), or the whole shaking of a record: (name, from, to).
+/// The windows of the peaks table (`study::quantities::forcing_windows`): (name, from, to).
 fn peak_windows(r: &Report) -> Vec<(String, f64, f64)> {
-    let start = r.resolved.excitation_start;
-    let e = &r.case.excitation;
-    let end = r.t_last();
-    match (e.kind, e.omega) {
-        (ExcitationKind::Sinusoid, Some(w)) => {
-            let period = std::f64::consts::TAU / w;
-            let forced_end = (start + e.duration.unwrap_or(f64::INFINITY)).min(end);
-            let n = ((forced_end - start) / period + 1e-3).floor() as usize;
-            (0..n)
-                .map(|k| (format!("period {}", k + 1), start + k as f64 * period, start + (k + 1) as f64 * period))
-                .collect()
-        }
-        _ => vec![("whole record".to_string(), start, end)],
-    }
+    let windows = crate::study::quantities::forcing_windows(&r.case, r.resolved.excitation_start, r.t_last());
+    windows.into_iter().map(|w| (w.name, w.from, w.to)).collect()
 }
 
 /// The peaks of each forcing period of a sinusoid, or of the whole shaking of a record: SPH
