@@ -615,10 +615,15 @@ fn study_end(
         }
         StudyEnd::Failed(ks) => {
             let names: Vec<String> = ks.iter().map(|k| format!("dx/{k}")).collect();
+            let (which, says) = if ks.len() == 1 {
+                ("level", "its run directory says")
+            } else {
+                ("levels", "their run directories say")
+            };
             fail(
                 exit::FAILED,
                 format!(
-                    "level {} failed (its run directory says why); the other levels are kept and in the table: {}",
+                    "{which} {} failed ({says} why); the other levels are kept and in the table: {}",
                     names.join(", "),
                     table.display()
                 ),

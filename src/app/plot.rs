@@ -301,6 +301,38 @@ pub fn off_frame_before(series: &[Line], from: f64) -> Option<(f64, f64)> {
     out.then_some((lo, hi))
 }
 
+/// The legend entry of a line.
+fn entry_of(s: &Line) -> LegendEntry {
+    LegendEntry { label: s.label.to_string(), color: s.color, mark: Mark::Stroke(s.stroke, 2) }
+}
+
+/// The chart of a line plot over `area`, with its grid and axis names, spanning `(x0, x1, y0, y1)`.
+fn line_chart<'a, 'b>(
+    area: &'a DrawingArea<BitMapBackend<'b>, Shift>,
+    fig: &Figure,
+    (x0, x1, y0, y1): (f64, f64, f64, f64),
+) -> Result<Chart<'a, 'b>, String> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(fig.title, ("sans-serif", 22))
+        .margin(14)
+        .x_label_area_size(44)
+        .y_label_area_size(78)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(|e| e.to_string())?;
+    draw_mesh(&mut chart, fig, (x1 - x0, y1 - y0))?;
+    Ok(chart)
+}
+
+/// Draws `points` as one line in the stroke and colour of `s`.
+fn draw_stroke(chart: &mut Chart, s: &Line, points: &[(f64, f64)]) -> Result<(), String> {
+    let (style, run) = (s.color.stroke_width(2), points.iter().copied());
+    match dash_of(s.stroke) {
+        None => chart.draw_series(LineSeries::new(run, style)).map(|_| ()),
+        Some((on, off)) => chart.draw_series(DashedLineSeries::new(run, on, off, style)).map(|_| ()),
+    }
+    .map_err(|e| e.to_string())
+}
+
 /// Lines against a common x axis, the legend under the plot. The y range covers the points with
 /// x ≥ `y_range_from` (so a start-up transient does not set it); lines leave the frame where
 /// they go off scale (`off_frame_before` says whether any does, for the figure's note).
@@ -313,32 +345,16 @@ pub fn lines(fig: &Figure, series: &[Line], y_range_from: f64) -> Result<(), Str
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let area = with_note(&root, fig.note)?;
     // A line without a drawable point (a quantity the scheme does not measure) gets no entry.
-    let legend: Vec<LegendEntry> = series
-        .iter()
-        .filter(|s| s.points.iter().any(|p| p.0.is_finite() && p.1.is_finite()))
-        .map(|s| LegendEntry { label: s.label.to_string(), color: s.color, mark: Mark::Stroke(s.stroke, 2) })
-        .collect();
+    let legend: Vec<LegendEntry> =
+        series.iter().filter(|s| s.points.iter().any(|p| p.0.is_finite() && p.1.is_finite())).map(entry_of).collect();
     let area = with_legend(&area, &legend)?;
-    let mut chart = ChartBuilder::on(&area)
-        .caption(fig.title, ("sans-serif", 22))
-        .margin(14)
-        .x_label_area_size(44)
-        .y_label_area_size(78)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(|e| e.to_string())?;
-    draw_mesh(&mut chart, fig, (x1 - x0, y1 - y0))?;
+    let mut chart = line_chart(&area, fig, (x0, x1, y0, y1))?;
     let references = series.iter().filter(|s| s.stroke != Stroke::Solid);
     for s in references.chain(series.iter().filter(|s| s.stroke == Stroke::Solid)) {
-        let style = s.color.stroke_width(2);
         // Runs of points inside the y range, so nothing is drawn outside the frame.
         let inside = |p: &(f64, f64)| p.1.is_finite() && p.1 >= y0 && p.1 <= y1;
         for run in s.points.split(|p| !inside(p)).filter(|r| !r.is_empty()) {
-            let run = run.iter().copied();
-            match dash_of(s.stroke) {
-                None => chart.draw_series(LineSeries::new(run, style)).map(|_| ()),
-                Some((on, off)) => chart.draw_series(DashedLineSeries::new(run, on, off, style)).map(|_| ()),
-            }
-            .map_err(|e| e.to_string())?;
+            draw_stroke(&mut chart, s, run)?;
         }
     }
     root.present().map_err(|e| format!("cannot write {}: {e}", fig.path.display()))
@@ -356,25 +372,14 @@ pub struct Band<'a> {
 pub fn marked_lines_with_band(fig: &Figure, band: &Band, series: &[Line]) -> Result<(), String> {
     ensure_font();
     let band_pts = band.points.iter().flat_map(|&(x, lo, hi)| [(x, lo), (x, hi)]);
-    let (x0, x1, y0, y1) = bounds(series.iter().flat_map(|s| s.points.iter().copied()).chain(band_pts));
+    let frame = bounds(series.iter().flat_map(|s| s.points.iter().copied()).chain(band_pts));
     let root = BitMapBackend::new(fig.path, (1100, 560)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let area = with_note(&root, fig.note)?;
     let mut legend = vec![LegendEntry { label: band.label.to_string(), color: band.color, mark: Mark::Fill }];
-    legend.extend(series.iter().filter(|s| s.points.iter().any(|p| p.1.is_finite())).map(|s| LegendEntry {
-        label: s.label.to_string(),
-        color: s.color,
-        mark: Mark::Stroke(s.stroke, 2),
-    }));
+    legend.extend(series.iter().filter(|s| s.points.iter().any(|p| p.1.is_finite())).map(entry_of));
     let area = with_legend(&area, &legend)?;
-    let mut chart = ChartBuilder::on(&area)
-        .caption(fig.title, ("sans-serif", 22))
-        .margin(14)
-        .x_label_area_size(44)
-        .y_label_area_size(78)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(|e| e.to_string())?;
-    draw_mesh(&mut chart, fig, (x1 - x0, y1 - y0))?;
+    let mut chart = line_chart(&area, fig, frame)?;
     let finite = |p: &(f64, f64, f64)| p.1.is_finite() && p.2.is_finite();
     for run in band.points.split(|p| !finite(p)).filter(|r| !r.is_empty()) {
         let mut outline: Vec<(f64, f64)> = run.iter().map(|p| (p.0, p.2)).collect();
@@ -382,23 +387,15 @@ pub fn marked_lines_with_band(fig: &Figure, band: &Band, series: &[Line]) -> Res
         if run.len() == 1 {
             // One window alone: a bar of the band's height, a little wide.
             let (x, lo, hi) = run[0];
-            let w = 0.08 * (x1 - x0);
+            let w = 0.08 * (frame.1 - frame.0);
             outline = vec![(x - w, lo), (x + w, lo), (x + w, hi), (x - w, hi)];
         }
-        chart
-            .draw_series(std::iter::once(Polygon::new(outline, band.color.mix(0.25).filled())))
-            .map_err(|e| e.to_string())?;
+        let fill = band.color.mix(0.25).filled();
+        chart.draw_series(std::iter::once(Polygon::new(outline, fill))).map_err(|e| e.to_string())?;
     }
     for s in series {
         let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(|p| p.1.is_finite()).collect();
-        let style = s.color.stroke_width(2);
-        match dash_of(s.stroke) {
-            None => chart.draw_series(LineSeries::new(pts.iter().copied(), style)).map(|_| ()),
-            Some((on, off)) => {
-                chart.draw_series(DashedLineSeries::new(pts.iter().copied(), on, off, style)).map(|_| ())
-            }
-        }
-        .map_err(|e| e.to_string())?;
+        draw_stroke(&mut chart, s, &pts)?;
         chart.draw_series(pts.iter().map(|&p| Circle::new(p, 4, s.color.filled()))).map_err(|e| e.to_string())?;
     }
     root.present().map_err(|e| format!("cannot write {}: {e}", fig.path.display()))

@@ -144,3 +144,39 @@ pub(crate) fn cfl_limit(c: &Case) -> f64 {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cylinder(overrides: &[&str]) -> Case {
+        let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+        Case::from_text("cylinder", include_str!("../../cases/cylinder-lab.toml"), &o).unwrap().case
+    }
+
+    /// The shaking starts with the first component that shakes, whichever axis: a record along
+    /// z (or y) that starts before the x sinusoid's settling sets the start, and so does one
+    /// alone; with nothing shaking it is the end of the settling.
+    #[test]
+    fn the_excitation_starts_with_the_first_component_that_shakes() {
+        let record = |axis: &str, start: &str| {
+            [
+                format!("{axis}.kind=\"record\""),
+                format!("{axis}.file=\"a.csv\""),
+                format!("{axis}.format=\"csv\""),
+                format!("{axis}.start={start}"),
+            ]
+        };
+        assert_eq!(Resolved::of(&cylinder(&[])).excitation_start, 1.0);
+        let z = record("excitation_z", "0.4");
+        let c = cylinder(&z.iter().map(String::as_str).collect::<Vec<_>>());
+        assert_eq!(Resolved::of(&c).excitation_start, 0.4);
+        let mut y: Vec<String> = record("excitation_y", "1.5").to_vec();
+        y.push("excitation.kind=\"none\"".into());
+        let c = cylinder(&y.iter().map(String::as_str).collect::<Vec<_>>());
+        assert_eq!(Resolved::of(&c).excitation_start, 1.5);
+        assert_eq!(c.first_shaking().map(|f| f.0), Some("excitation_y"));
+        let c = cylinder(&["excitation.kind=\"none\""]);
+        assert_eq!((Resolved::of(&c).excitation_start, c.first_shaking().is_none()), (1.0, true));
+    }
+}

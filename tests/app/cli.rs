@@ -212,7 +212,7 @@ fn bench_smoke_test_writes_csv_and_plot() {
     assert!(svg.starts_with("<svg") && svg.contains("particles"));
 }
 
-/// The spacing study runs the case at each factor and writes its table and overlays.
+/// The spacing study runs the case at each factor and writes its tables, record and figures.
 #[test]
 fn spacing_study_smoke_test() {
     let dir = sloshsph::tempdir::tempdir().unwrap();
@@ -235,11 +235,11 @@ fn spacing_study_smoke_test() {
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let md = std::fs::read_to_string(out.join("spacing.md")).unwrap();
-    assert!(md.lines().any(|l| l.starts_with("| 1 | 0.02 | 1886 |")), "{md}");
-    assert!(md.lines().any(|l| l.starts_with("| 2 | 0.01 | 6236 |")), "{md}");
-    // Against itself the finest run differs by exactly zero.
-    assert!(md.lines().any(|l| l.starts_with("| 2 |") && l.contains("| 0.0000 | 0.0 | 0.0 |")), "{md}");
-    for f in ["spacing_eta_left.png", "spacing_force_left.png", "k1/timeseries.csv", "k2/summary.json"] {
+    assert!(md.lines().any(|l| l.starts_with("| dx/1 | 0.02 | 0.02600 |") && l.contains("| 1886 |")), "{md}");
+    assert!(md.lines().any(|l| l.starts_with("| dx/2 | 0.01 | 0.01300 |") && l.contains("| 6236 |")), "{md}");
+    assert!(md.lines().any(|l| l.starts_with("| settled load, left wall |")), "{md}");
+    for f in ["spacing_gauge_left.png", "spacing_load_left.png", "spacing.json", "k1/timeseries.csv", "k2/summary.json"]
+    {
         assert!(out.join(f).exists(), "{f}");
     }
 }

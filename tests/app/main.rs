@@ -18,5 +18,6 @@ mod reliability_resume;
 mod reliability_signals;
 mod report;
 mod resume;
+mod study;
 mod sweep;
 mod vtk;

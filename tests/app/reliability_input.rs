@@ -184,7 +184,7 @@ fn study_input_errors_exit_2() {
         .arg(d.path().join("s"))
         .output()
         .unwrap();
-    refused(&o, "refined by 1000");
+    refused(&o, "factor 1000");
     assert!(!d.path().join("s/k1").exists());
 }
 

@@ -95,7 +95,10 @@ mod tests {
         assert_eq!(c.output.time_window, 80);
         assert_eq!(r.output_every, 40);
         assert_eq!(r.steps, 2000);
-        assert_eq!(l.overrides, ["time.end=0.5", "particles.spacing=0.0125", "time.dt=0.00025", "output.time_window=80"]);
+        assert_eq!(
+            l.overrides,
+            ["time.end=0.5", "particles.spacing=0.0125", "time.dt=0.00025", "output.time_window=80"]
+        );
         let plain = paper(&["time.end=0.5", "particles.spacing=0.0125", "time.dt=0.00025", "output.time_window=80"]);
         assert_eq!(l.resolved(), plain.resolved());
     }
