@@ -252,3 +252,47 @@ fn sweep_set_overrides_every_point() {
         assert!(!tmp.path().join("bad").exists(), "{set}: nothing is written");
     }
 }
+
+/// A sweep with `levels` runs each point at dx and dx/2 as `study spacing` would (the
+/// level's spacing and fixed step replace the `--set` of the same keys), and `collect` gives,
+/// on the finest level's row, each SPH design quantity's GCI (two levels: the conservative
+/// form) and leaves the coarser row's empty.
+#[test]
+fn a_sweep_with_levels_gives_each_design_quantity_its_error() {
+    let d = sloshsph::tempdir::tempdir().unwrap();
+    let text = format!(
+        "name = \"lv\"\ncase = \"{}\"\nset = [\"time.end=0.5\", \"time.settling=0.2\", \"output.snapshot_interval=0\"]\nlevels = [1, 2]\n",
+        case().display()
+    );
+    let file = d.path().join("lv.toml");
+    std::fs::write(&file, text).unwrap();
+    let out = d.path().join("out");
+    let o = sloshsph()
+        .arg("sweep")
+        .arg(&file)
+        .arg("--out")
+        .arg(&out)
+        .args(["--jobs", "1", "--backend", "cpu", "--set", "particles.spacing=0.05"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary = |i: usize| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(run_dir(&out, i).join("summary.json")).unwrap()).unwrap()
+    };
+    assert_eq!(summary(0)["resolved"]["dt"], 1e-3);
+    assert_eq!(
+        (summary(1)["resolved"]["dt"].as_f64(), summary(1)["case"]["particles"]["spacing"].as_f64()),
+        (Some(5e-4), Some(0.025))
+    );
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col =
+        |name: &str| header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("no column {name}: {header:?}"));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let (gci, conv) = (col("sph_base_shear_gci"), col("sph_base_shear_convergence"));
+    assert_eq!((rows[0][col("level")], rows[1][col("level")]), ("1", "2"));
+    assert!(rows[0][gci].is_empty(), "{csv}");
+    assert!(rows[1][gci].parse::<f64>().is_ok_and(|g| g > 0.0), "{csv}");
+    assert_eq!(rows[1][conv], "two-levels");
+}

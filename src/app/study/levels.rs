@@ -6,7 +6,7 @@
 //! in seconds) and scales what is counted in steps — the probes' time window and the
 //! checkpoint interval — by k, so that each spans the same time at every level.
 
-use sloshsph_case::{LoadedCase, TimeStep};
+use sloshsph_case::{Case, LoadedCase, TimeStep};
 
 /// The keys the refinement sets; a `--set` of one of them is replaced by the level's value.
 const REFINED_KEYS: [&str; 4] = ["particles.spacing", "time.dt", "output.time_window", "output.checkpoint_every"];
@@ -33,25 +33,33 @@ pub fn check_factors(factors: &[u32]) -> Result<(), String> {
     Ok(())
 }
 
-/// The `--set` values of level k: the base's own, less those the refinement sets, then the
-/// refined spacing, a fixed time step, the time window and the checkpoint interval.
-pub fn overrides(base: &LoadedCase, k: u32) -> Vec<String> {
-    let key = |o: &String| o.split_once('=').map_or(o.as_str(), |(k, _)| k).trim().to_string();
-    let mut v: Vec<String> =
-        base.overrides.iter().filter(|o| !REFINED_KEYS.contains(&key(o).as_str())).cloned().collect();
-    let c = &base.case;
+/// Whether `--set` value `o` sets one of the keys the refinement sets.
+pub fn is_refined_key(o: &str) -> bool {
+    REFINED_KEYS.contains(&o.split_once('=').map_or(o, |(k, _)| k).trim())
+}
+
+/// The `--set` values the refinement of `case` by k sets: the spacing dx/k, a fixed time step
+/// dt/k, the time window and the checkpoint interval × k (those the case counts in steps).
+pub fn refined(case: &Case, k: u32) -> Vec<String> {
     let kf = k as f64;
-    v.push(format!("particles.spacing={}", c.particles.spacing / kf));
-    if let TimeStep::Fixed(dt) = c.time.dt {
+    let mut v = vec![format!("particles.spacing={}", case.particles.spacing / kf)];
+    if let TimeStep::Fixed(dt) = case.time.dt {
         v.push(format!("time.dt={}", dt / kf));
     }
-    if c.output.time_window > 0 {
-        v.push(format!("output.time_window={}", c.output.time_window as u64 * k as u64));
+    if case.output.time_window > 0 {
+        v.push(format!("output.time_window={}", case.output.time_window as u64 * k as u64));
     }
-    if c.output.checkpoint_every > 0 {
-        v.push(format!("output.checkpoint_every={}", c.output.checkpoint_every.saturating_mul(k as u64)));
+    if case.output.checkpoint_every > 0 {
+        v.push(format!("output.checkpoint_every={}", case.output.checkpoint_every.saturating_mul(k as u64)));
     }
     v
+}
+
+/// The `--set` values of level k: the base's own, less those the refinement sets, then the
+/// refined ones (`refined`).
+pub fn overrides(base: &LoadedCase, k: u32) -> Vec<String> {
+    let kept = base.overrides.iter().filter(|o| !is_refined_key(o)).cloned();
+    kept.chain(refined(&base.case, k)).collect()
 }
 
 /// The case of level k, validated as a plain run with its overrides is; an error names the
@@ -64,7 +72,6 @@ pub fn level(base: &LoadedCase, k: u32) -> Result<LoadedCase, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use sloshsph_case::Case;
 
     fn paper(overrides: &[&str]) -> LoadedCase {
         let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();

@@ -10,7 +10,9 @@ use crate::design::{Design, Quantities};
 use crate::exit::RunError;
 use crate::run_dir::RunDir;
 use crate::staging::Staging;
+use crate::study::gci::{Estimate, estimate};
 use sloshsph_case::{Case, ExcitationKind};
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -30,22 +32,24 @@ fn series(label: impl Into<String>, points: Vec<(f64, f64)>, color: plotters::st
 /// Model curves are drawn at this many times the sweep's frequencies.
 const CURVE_REFINE: usize = 10;
 
+/// The design quantities of a source, as `Quantities` names them.
+const NAMES: [&str; 9] = [
+    "wave_height_left",
+    "wave_height_right",
+    "force_left",
+    "force_right",
+    "dynamic_force_left",
+    "dynamic_force_right",
+    "base_shear",
+    "moment_walls",
+    "moment_with_floor",
+];
+
 /// The quantities of a source as (name, value) columns: peaks and their times.
 fn columns(prefix: &str, q: Option<&Quantities>) -> Vec<(String, String)> {
     let v = q.and_then(|q| serde_json::to_value(q).ok());
-    let names = [
-        "wave_height_left",
-        "wave_height_right",
-        "force_left",
-        "force_right",
-        "dynamic_force_left",
-        "dynamic_force_right",
-        "base_shear",
-        "moment_walls",
-        "moment_with_floor",
-    ];
     let mut out = Vec::new();
-    for n in names {
+    for n in NAMES {
         let p = v.as_ref().map(|v| &v[n]);
         let get = |f: &str| p.and_then(|p| p[f].as_f64()).map(|x| x.to_string()).unwrap_or_default();
         out.push((format!("{prefix}_{n}"), get("value")));
@@ -95,8 +99,13 @@ fn stage_files(dir: &Path, m: &Manifest, stage: &Path) -> Result<(), String> {
     write_csv(stage, m, &rows)?;
     let plots = stage.join("plots");
     std::fs::create_dir(&plots).map_err(|e| format!("cannot create {}: {e}", plots.display()))?;
-    let done: Vec<&Row> =
-        rows.iter().filter(|r| r.state == State::Completed && r.design.is_some() && r.case.is_some()).collect();
+    // A sweep with levels draws its finest level (sweep.csv has every level and the estimates).
+    let finest = m.points.iter().filter_map(|p| p.level).max();
+    let done: Vec<&Row> = rows
+        .iter()
+        .filter(|r| r.state == State::Completed && r.design.is_some() && r.case.is_some())
+        .filter(|r| m.points[r.index].level == finest)
+        .collect();
     let varies_omega =
         m.points.first().is_some_and(|p| p.parameters.iter().any(|(k, _)| k.starts_with("excitation.omega")));
     let records = m.points.first().is_some_and(|p| p.parameters.iter().any(|(k, _)| k == "record"));
@@ -125,6 +134,10 @@ fn write_csv(dir: &Path, m: &Manifest, rows: &[Row]) -> Result<PathBuf, String> 
     for src in ["sph", "two_mass", "linear"] {
         header.extend(columns(src, None).into_iter().map(|c| c.0));
     }
+    let estimates = level_estimates(m, rows);
+    if m.points.iter().any(|p| p.level.is_some()) {
+        header.extend(NAMES.iter().flat_map(|n| ESTIMATE_COLUMNS.map(|c| format!("sph_{n}_{c}"))));
+    }
     let _ = writeln!(text, "{}", header.join(","));
     for r in rows {
         let p = &m.points[r.index];
@@ -145,11 +158,78 @@ fn write_csv(dir: &Path, m: &Manifest, rows: &[Row]) -> Result<PathBuf, String> 
         {
             cells.extend(columns(src, q).into_iter().map(|c| c.1));
         }
+        if m.points.iter().any(|p| p.level.is_some()) {
+            cells.extend(estimate_cells(estimates.get(&r.index)));
+        }
         let _ = writeln!(text, "{}", cells.join(","));
     }
     let path = dir.join("sweep.csv");
     std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     Ok(path)
+}
+
+/// The columns of each quantity's estimate in a sweep with levels.
+const ESTIMATE_COLUMNS: [&str; 4] = ["gci", "order", "extrapolated", "convergence"];
+
+/// The estimate's cells of each quantity (empty on the rows of the coarser levels).
+fn estimate_cells(e: Option<&Vec<Option<Estimate>>>) -> Vec<String> {
+    let num = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+    NAMES
+        .iter()
+        .enumerate()
+        .flat_map(|(i, _)| {
+            let e = e.and_then(|v| v[i]);
+            let convergence = e.and_then(|e| serde_json::to_value(e.convergence).ok());
+            [
+                num(e.map(|e| e.gci)),
+                num(e.and_then(|e| e.order)),
+                num(e.and_then(|e| e.extrapolated)),
+                convergence.and_then(|c| c.as_str().map(str::to_string)).unwrap_or_default(),
+            ]
+        })
+        .collect()
+}
+
+/// In a sweep with `levels`: for the row of the finest completed level of each point, the
+/// estimate of each SPH design quantity from that point's completed levels
+/// (`study::gci::estimate`, spacing and value).
+fn level_estimates(m: &Manifest, rows: &[Row]) -> BTreeMap<usize, Vec<Option<Estimate>>> {
+    let others = |r: &Row| -> String {
+        let p = &m.points[r.index];
+        p.parameters.iter().filter(|(k, _)| k != "level").map(|(k, v)| format!("{k}={v}")).collect::<Vec<_>>().join(",")
+    };
+    let done: Vec<&Row> = rows
+        .iter()
+        .filter(|r| {
+            m.points[r.index].level.is_some() && r.state == State::Completed && r.design.is_some() && r.case.is_some()
+        })
+        .collect();
+    let mut out = BTreeMap::new();
+    let mut groups: Vec<String> = Vec::new();
+    for g in done.iter().map(|r| others(r)) {
+        if !groups.contains(&g) {
+            groups.push(g);
+        }
+    }
+    for g in groups {
+        let group: Vec<&&Row> = done.iter().filter(|r| others(r) == g).collect();
+        let Some(finest) = group.iter().max_by_key(|r| m.points[r.index].level) else { continue };
+        let estimates = NAMES
+            .iter()
+            .map(|n| {
+                let pairs: Vec<(f64, f64)> = group
+                    .iter()
+                    .filter_map(|r| {
+                        let v = serde_json::to_value(&r.design.as_ref()?.sph).ok()?;
+                        Some((r.case.as_ref()?.particles.spacing, v[n]["value"].as_f64()?))
+                    })
+                    .collect();
+                estimate(&pairs)
+            })
+            .collect();
+        out.insert(finest.index, estimates);
+    }
+    out
 }
 
 /// The four plotted peaks of a source: wave height (larger wall), dynamic wall load (larger wall),

@@ -155,9 +155,10 @@ impl Manifest {
         dir.join(&self.points[index].dir)
     }
 
-    /// The overrides of point `index`: the sweep's `set`, then the point's own.
+    /// The overrides of point `index`: the sweep's `set`, then the point's own
+    /// (`spec::point_overrides`).
     pub fn overrides(&self, index: usize) -> Vec<String> {
-        self.set.iter().chain(&self.points[index].overrides).cloned().collect()
+        super::spec::point_overrides(&self.set, &self.points[index])
     }
 }
 

@@ -21,6 +21,10 @@ pub struct SweepFile {
     pub combine: Combine,
     #[serde(default, rename = "axis")]
     pub axes: Vec<Axis>,
+    /// Refinement factors: every point runs at each level dx/k, as `study spacing` runs a case,
+    /// and `collect` gives each design quantity with its discretisation error.
+    #[serde(default)]
+    pub levels: Option<Vec<u32>>,
 }
 
 #[derive(Clone, Copy, Debug, Deserialize, Default, PartialEq, Eq, serde::Serialize)]
@@ -78,8 +82,19 @@ pub struct Point {
     pub dir: String,
     /// This point's overrides (after the sweep's `set`).
     pub overrides: Vec<String>,
-    /// The axis values: (name, value); an ω₁ axis also gives `KEY/omega1`.
+    /// The axis values: (name, value); an ω₁ axis also gives `KEY/omega1`, a level `level`.
     pub parameters: Vec<(String, f64)>,
+    /// The refinement factor k of a sweep with `levels` (its overrides then hold the level's
+    /// spacing and step, which replace the sweep's `set` of the same keys).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub level: Option<u32>,
+}
+
+/// The `--set` values of a point: the sweep's `set`, then the point's own; a level's refined
+/// keys (`study::levels::refined`) replace the `set`'s.
+pub fn point_overrides(set: &[String], point: &Point) -> Vec<String> {
+    let replaced = |o: &&String| point.level.is_some() && crate::study::levels::is_refined_key(o);
+    set.iter().filter(|o| !replaced(o)).chain(&point.overrides).cloned().collect()
 }
 
 /// A sweep error: the file, the line when known, and what is wrong.
@@ -194,7 +209,48 @@ impl Sweep {
         for (index, combo) in combos.into_iter().enumerate() {
             points.push(self.point(index, &combo)?);
         }
-        Ok(points)
+        match &s.levels {
+            Some(levels) => self.at_levels(&points, levels),
+            None => Ok(points),
+        }
+    }
+
+    /// Every point at each level dx/k, in order (a point's levels together), each validated.
+    fn at_levels(&self, points: &[Point], levels: &[u32]) -> Result<Vec<Point>, SpecError> {
+        let field = |m: String| SpecError(format!("{}: field `levels`: {m}", self.file.display()));
+        crate::study::levels::check_factors(levels).map_err(field)?;
+        if points.len().saturating_mul(levels.len()) > MAX_POINTS {
+            return Err(field(format!(
+                "{} points at {} levels are more than the {MAX_POINTS} points allowed",
+                points.len(),
+                levels.len()
+            )));
+        }
+        let mut out = Vec::with_capacity(points.len() * levels.len());
+        for p in points {
+            let base =
+                Case::load(&self.case_file, &point_overrides(&self.spec.set, p)).map_err(|e| field(e.to_string()))?;
+            for &k in levels {
+                let index = out.len();
+                let label = format!("{}_k{k}", p.label);
+                let kept = p.overrides.iter().filter(|o| !crate::study::levels::is_refined_key(o)).cloned();
+                let overrides = kept.chain(crate::study::levels::refined(&base.case, k)).collect();
+                let mut parameters = p.parameters.clone();
+                parameters.push(("level".into(), k as f64));
+                let point = Point {
+                    index,
+                    dir: format!("runs/{index:03}-{label}"),
+                    label,
+                    overrides,
+                    parameters,
+                    level: Some(k),
+                };
+                Case::load(&self.case_file, &point_overrides(&self.spec.set, &point))
+                    .map_err(|e| field(format!("point {index} ({}), factor {k}: {e}", point.label)))?;
+                out.push(point);
+            }
+        }
+        Ok(out)
     }
 
     fn point(&self, index: usize, combo: &[&AxisValue]) -> Result<Point, SpecError> {
@@ -222,7 +278,7 @@ impl Sweep {
         }
         let set: Vec<String> = self.spec.set.iter().chain(&overrides).cloned().collect();
         Case::load(&self.case_file, &set).map_err(|e| what(&e))?;
-        Ok(Point { index, dir: format!("runs/{index:03}-{label}"), label, overrides, parameters })
+        Ok(Point { index, dir: format!("runs/{index:03}-{label}"), label, overrides, parameters, level: None })
     }
 
     fn axis_values(&self, i: usize, a: &Axis) -> Result<Vec<AxisValue>, SpecError> {
