@@ -87,22 +87,6 @@ impl RunSeries {
         Ok(RunSeries { dir: dir.to_path_buf(), case, resolved, rows, linear })
     }
 
-    /// The left-wall load of a row: the particle force where measured, else the pressure integral.
-    pub fn load_left(row: &TimeseriesRow) -> f64 {
-        row.particle_force_left.unwrap_or(row.force_left)
-    }
-
-    /// The right-wall load of a row, as `load_left`.
-    pub fn load_right(row: &TimeseriesRow) -> f64 {
-        row.particle_force_right.unwrap_or(row.force_right)
-    }
-
-    /// The base shear of a 2-D row: Σ Fx over the walls where the scheme measures it, else the
-    /// difference of the side-wall pressure integrals (as the design quantities take it).
-    pub fn base_shear(row: &TimeseriesRow) -> f64 {
-        row.base_shear.unwrap_or(row.force_right - row.force_left)
-    }
-
     /// The static load ρgH²/2.
     fn static_load(&self) -> f64 {
         let c = &self.case;
@@ -135,7 +119,7 @@ impl RunSeries {
                     PeriodPeaks {
                         eta_sph: m.eta_sph.max(r.gauge_left.abs()),
                         eta_linear: m.eta_linear.max(l.eta_left.abs()),
-                        load_sph: m.load_sph.max((Self::load_left(r) - f0).abs()),
+                        load_sph: m.load_sph.max((r.load_left() - f0).abs()),
                         load_linear: m.load_linear.max((l.force_left - f0).abs()),
                     }
                 })
@@ -198,7 +182,7 @@ pub fn compare(dirs: &[PathBuf], out: &Path) -> Result<crate::written::Written, 
     let title = "Wave height at the left wall (gauge, from the fill level)";
     let fig = Figure { path: &eta_png, title, xlabel: "time t (s)", ylabel: "wave height η (m)", note: None };
     plot::lines(&fig, &eta, f64::NEG_INFINITY)?;
-    let mut load = series(&RunSeries::load_left);
+    let mut load = series(&TimeseriesRow::load_left);
     load.push(theory(&|l| l.force_left));
     // The y range is fitted to the second half of the settling on (start-up transients before).
     let from = 0.5 * first.case.time.settling;

@@ -2,7 +2,8 @@
 //! of a signal over a window (least squares on a cos ωt + b sin ωt + c), the first harmonic per
 //! forcing period, and the damping ratio and period of a free decay — from the decay of its
 //! peak-to-peak heights and from the decay of its first harmonic period by period, which higher
-//! modes and the crest–trough asymmetry of steep waves disturb less.
+//! modes and the crest–trough asymmetry of steep waves disturb less; and the mean period between
+//! upward crossings of a record's mean.
 
 /// The amplitude √(a² + b²) of the least-squares fit a cos ωt + b sin ωt + c to `pts`; None
 /// with fewer than four points or a window too short to tell the terms apart.
@@ -146,6 +147,17 @@ fn slope(pts: &[(f64, f64)]) -> Option<f64> {
     let sxx: f64 = pts.iter().map(|p| (p.0 - mt).powi(2)).sum();
     let sxy: f64 = pts.iter().map(|p| (p.0 - mt) * (p.1 - my)).sum();
     (sxx > 0.0).then(|| sxy / sxx)
+}
+
+/// The mean period between upward crossings of the mean of `pts` (None with fewer than two).
+pub fn mean_period(pts: &[(f64, f64)]) -> Option<f64> {
+    let mean = pts.iter().map(|p| p.1).sum::<f64>() / pts.len().max(1) as f64;
+    let ups: Vec<f64> = pts
+        .windows(2)
+        .filter(|w| w[0].1 < mean && w[1].1 >= mean)
+        .map(|w| w[0].0 + (w[1].0 - w[0].0) * (mean - w[0].1) / (w[1].1 - w[0].1))
+        .collect();
+    (ups.len() >= 2).then(|| (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as f64)
 }
 
 #[cfg(test)]

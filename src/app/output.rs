@@ -68,6 +68,25 @@ pub struct TimeseriesRow {
     pub overturning_z_floor: Option<f64>,
 }
 
+impl TimeseriesRow {
+    /// The left-wall load: the force on the wall's particles where the scheme measures it
+    /// (δ-SPH), else the integral of the wall pressure.
+    pub fn load_left(&self) -> f64 {
+        self.particle_force_left.unwrap_or(self.force_left)
+    }
+
+    /// The right-wall load, as `load_left`.
+    pub fn load_right(&self) -> f64 {
+        self.particle_force_right.unwrap_or(self.force_right)
+    }
+
+    /// The base shear of a 2-D row: Σ Fx over the walls where the scheme measures it, else the
+    /// difference of the side-wall pressure integrals (as the design quantities take it).
+    pub fn base_shear_2d(&self) -> f64 {
+        self.base_shear.unwrap_or(self.force_right - self.force_left)
+    }
+}
+
 fn f64_nan() -> f64 {
     f64::NAN
 }

@@ -80,7 +80,7 @@ fn cylinder_carries_its_weight_and_sloshes_at_its_first_frequency() {
     let from = ((c.time.settling + 1.072) / dt) as usize - settle;
     let pts: Vec<(f64, f64)> =
         rest[from..].iter().enumerate().map(|(k, p)| ((k + from + settle) as f64 * dt, p.gauges[1] as f64)).collect();
-    let period = sloshsph::report::tank3d::mean_period(&pts).expect("the surface sloshes");
+    let period = sloshsph::harmonics::mean_period(&pts).expect("the surface sloshes");
     let tank = CylinderTank { rho: 1000.0, g: c.gravity, radius: 0.5, depth: 0.5, modes: 1 };
     let t1 = tank.natural_period(1);
     assert!((period / t1 - 1.0).abs() < 0.035, "free sloshing period {period} s against 2π/ω₁ = {t1} s");

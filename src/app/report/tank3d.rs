@@ -275,7 +275,7 @@ fn si_scale<'a>(values: impl Iterator<Item = &'a f64>, unit: &str) -> (f64, Stri
 
 /// The windows of the peaks table (`study::quantities::forcing_windows`): (name, from, to).
 fn peak_windows(r: &Report) -> Vec<(String, f64, f64)> {
-    let windows = crate::study::quantities::forcing_windows(&r.case, r.resolved.excitation_start, r.t_last());
+    let windows = crate::study::quantities::forcing_windows(&r.case, r.t_last());
     windows.into_iter().map(|w| (w.name, w.from, w.to)).collect()
 }
 
@@ -347,7 +347,7 @@ fn free_decay(r: &mut Report) {
     } else {
         std::f64::consts::TAU / LinearTank::strip(&r.case).omega2(1).sqrt()
     };
-    let Some(period) = mean_period(&pts) else {
+    let Some(period) = crate::harmonics::mean_period(&pts) else {
         let why = format!(
             "the run ends at t = {:.2} s, with fewer than two upward crossings at the +x gauge after the forcing stops at t = {from:.3} s; a run with time.end ≥ {:.1} s (2.5 periods T₁ = {t1:.3} s of free sloshing) measures it",
             r.t_end,
@@ -362,17 +362,6 @@ fn free_decay(r: &mut Report) {
         "\nFree sloshing after the forcing (from t = {from:.3} s): period {period:.4} s at the +x gauge, linear T₁ = {t1:.4} s, ratio {:.4}.",
         period / t1
     );
-}
-
-/// The mean period between upward crossings of the mean of `pts` (None with fewer than two).
-pub fn mean_period(pts: &[(f64, f64)]) -> Option<f64> {
-    let mean = pts.iter().map(|p| p.1).sum::<f64>() / pts.len().max(1) as f64;
-    let ups: Vec<f64> = pts
-        .windows(2)
-        .filter(|w| w[0].1 < mean && w[1].1 >= mean)
-        .map(|w| w[0].0 + (w[1].0 - w[0].0) * (mean - w[0].1) / (w[1].1 - w[0].1))
-        .collect();
-    (ups.len() >= 2).then(|| (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as f64)
 }
 
 /// Fewer columns than this across z and a box's plan view would be a few rows of dots: its

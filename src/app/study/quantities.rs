@@ -2,15 +2,14 @@
 //! (docs/outputs.md, "Spacing study"):
 //!
 //! - the settled load: on each side wall in 2-D (the mean over the `design::SETTLED_WINDOW`
-//!   before the shaking of the wall load, `RunSeries::load_left`/`load_right`), on the floor in 3-D;
+//!   before the shaking of the wall load, `TimeseriesRow::load_left`/`load_right`), on the floor in 3-D;
 //! - the free-surface period at a wall gauge: of the free sloshing after a sinusoid that stops,
-//!   otherwise over the shaking (`report::tank3d::mean_period`);
+//!   otherwise over the shaking (`harmonics::mean_period`);
 //! - per forcing period (a record: over the whole record, `forcing_windows`) the peak-to-peak
 //!   wave height at each wall gauge and the peak-to-peak wall loads: in 2-D the dynamic load on
 //!   each side wall and the base shear; in 3-D the base shear and the overturning moments,
 //!   without and with the floor (along z too where the case shakes along z).
 
-use crate::compare::RunSeries;
 use crate::output::TimeseriesRow;
 use sloshsph_case::{Case, ExcitationKind};
 
@@ -25,12 +24,14 @@ pub struct Window {
     pub period: Option<usize>,
 }
 
-/// The windows of the shaking from `start` to `end`: each whole period of a sinusoid along x
-/// (up to its duration and `end`), or the whole shaking otherwise.
-pub fn forcing_windows(case: &Case, start: f64, end: f64) -> Vec<Window> {
+/// The windows of the shaking up to `end`: each whole period of a sinusoid along x from its
+/// start (up to its duration and `end`), or the whole shaking otherwise (from the start of the
+/// first component that shakes).
+pub fn forcing_windows(case: &Case, end: f64) -> Vec<Window> {
     let e = &case.excitation;
     match (e.kind, e.omega) {
         (ExcitationKind::Sinusoid, Some(w)) => {
+            let start = e.start_time(&case.time);
             let period = std::f64::consts::TAU / w;
             let forced_end = (start + e.duration.unwrap_or(f64::INFINITY)).min(end);
             let n = ((forced_end - start) / period + 1e-3).floor().max(0.0) as usize;
@@ -43,7 +44,10 @@ pub fn forcing_windows(case: &Case, start: f64, end: f64) -> Vec<Window> {
                 })
                 .collect()
         }
-        _ => vec![Window { name: "whole record".into(), from: start, to: end, period: None }],
+        _ => {
+            let start = sloshsph_case::Resolved::of(case).excitation_start;
+            vec![Window { name: "whole record".into(), from: start, to: end, period: None }]
+        }
     }
 }
 
@@ -72,9 +76,9 @@ fn per_window(case: &Case) -> Vec<(&'static str, &'static str, Get)> {
         return vec![
             ("wave height p2p, left-wall gauge", "m", |r| r.gauge_left),
             ("wave height p2p, right-wall gauge", "m", |r| r.gauge_right),
-            ("dynamic load p2p, left wall", "N/m", RunSeries::load_left),
-            ("dynamic load p2p, right wall", "N/m", RunSeries::load_right),
-            ("base shear p2p", "N/m", RunSeries::base_shear),
+            ("dynamic load p2p, left wall", "N/m", TimeseriesRow::load_left),
+            ("dynamic load p2p, right wall", "N/m", TimeseriesRow::load_right),
+            ("base shear p2p", "N/m", TimeseriesRow::base_shear_2d),
         ];
     }
     let mut v: Vec<(&'static str, &'static str, Get)> = vec![
@@ -116,8 +120,8 @@ fn whole_run(case: &Case, start: f64, rows: &[TimeseriesRow]) -> Vec<Measured> {
         |quantity, unit, window: &str, value| Measured { quantity, unit, window: window.into(), period: None, value };
     let mut v = if case.tank.shape.dim() == 2 {
         vec![
-            m("settled load, left wall", "N/m", &settled, mean(rows, before, start, RunSeries::load_left)),
-            m("settled load, right wall", "N/m", &settled, mean(rows, before, start, RunSeries::load_right)),
+            m("settled load, left wall", "N/m", &settled, mean(rows, before, start, TimeseriesRow::load_left)),
+            m("settled load, right wall", "N/m", &settled, mean(rows, before, start, TimeseriesRow::load_right)),
         ]
     } else {
         vec![m("settled floor load", "N", &settled, mean(rows, before, start, |r| nan(r.floor_load)))]
@@ -134,7 +138,7 @@ fn whole_run(case: &Case, start: f64, rows: &[TimeseriesRow]) -> Vec<Measured> {
         ("free-surface period, +x-wall gauge", |r| r.gauge_right)
     };
     let pts: Vec<(f64, f64)> = rows.iter().filter(|r| r.t >= from).map(|r| (r.t, get(r))).collect();
-    let period = crate::report::tank3d::mean_period(&pts).unwrap_or(f64::NAN);
+    let period = crate::harmonics::mean_period(&pts).unwrap_or(f64::NAN);
     v.push(m(name, "s", &window, period));
     v
 }
@@ -144,7 +148,7 @@ pub fn measure(case: &Case, start: f64, rows: &[TimeseriesRow]) -> Vec<Measured>
     let mut v = whole_run(case, start, rows);
     let end = rows.last().map_or(start, |r| r.t);
     let quantities = per_window(case);
-    for w in forcing_windows(case, start, end) {
+    for w in forcing_windows(case, end) {
         for (quantity, unit, get) in &quantities {
             let value = p2p(rows, w.from, w.to, *get);
             v.push(Measured { quantity, unit, window: w.name.clone(), period: w.period, value });
@@ -187,7 +191,7 @@ mod tests {
         let m = measure(&case, 2.0, &rows);
         let find = |q: &str, w: &str| m.iter().find(|x| x.quantity == q && x.window == w).map(|x| x.value);
         assert_eq!(find("settled load, left wall", "0.5 s before the shaking"), Some(1225.0));
-        assert_eq!(forcing_windows(&case, 2.0, rows.last().unwrap().t).len(), ((4.99 - 2.0) / w) as usize);
+        assert_eq!(forcing_windows(&case, rows.last().unwrap().t).len(), ((4.99 - 2.0) / w) as usize);
         let p1 = find("wave height p2p, left-wall gauge", "period 1").unwrap();
         assert!(p1 > 0.02 && p1 < 0.02 * (1.0 + w), "{p1}");
         assert!(find("wave height p2p, left-wall gauge", "period 3").is_none());

@@ -234,12 +234,7 @@ fn overlays(base: &LoadedCase, done: &[Done], stage: &Path) -> Result<Vec<String
     let series: Vec<(&str, &str, &str, Get)> = if base.resolved().dim == 2 {
         vec![
             ("spacing_gauge_left.png", "gauge at the left wall", "wave height η (m)", |r| r.gauge_left),
-            (
-                "spacing_load_left.png",
-                "load on the left wall",
-                "load per unit width F (N/m)",
-                crate::compare::RunSeries::load_left,
-            ),
+            ("spacing_load_left.png", "load on the left wall", "load per unit width F (N/m)", TimeseriesRow::load_left),
         ]
     } else {
         vec![
