@@ -137,11 +137,11 @@ fn run_level(
     let state = if opts.resume { level_state(&dir, level)? } else { LevelState::Fresh };
     let mut rec = planned.clone();
     if !opts.quiet {
+        let factors: Vec<String> = opts.factors.iter().map(u32::to_string).collect();
         crate::note!(
-            "study level dx/{} ({} of the factors {:?}): dx = {} m, h = {:.4} m, dt = {:.3e} s, {} steps, a row every {} steps, in {}",
+            "study level dx/{} (factors {}): dx = {} m, h = {:.4} m, dt = {:.3e} s, {} steps, a row every {} steps, in {}",
             rec.k,
-            rec.k,
-            opts.factors,
+            factors.join(", "),
             rec.dx,
             rec.h,
             rec.dt,
