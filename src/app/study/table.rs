@@ -170,10 +170,65 @@ fn estimates_md(record: &StudyRecord, quantities: &[QuantityRecord], md: &mut St
     );
 }
 
+/// The per-period quantities as one table: a row per forcing period, `value ± GCI (p)` per
+/// quantity (p the observed order; "c" where the GCI is the conservative form).
+fn periods_md(quantities: &[QuantityRecord], md: &mut String) {
+    let per_period: Vec<&QuantityRecord> = quantities.iter().filter(|q| q.window.starts_with("period ")).collect();
+    let mut names: Vec<(&str, &str)> = Vec::new();
+    let mut windows: Vec<&str> = Vec::new();
+    for q in &per_period {
+        if !names.contains(&(q.quantity.as_str(), q.unit.as_str())) {
+            names.push((q.quantity.as_str(), q.unit.as_str()));
+        }
+        if !windows.contains(&q.window.as_str()) {
+            windows.push(q.window.as_str());
+        }
+    }
+    if windows.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        md,
+        "
+## Per forcing period, at the finest level: value ± GCI (observed order)
+"
+    );
+    let heads: Vec<String> = names.iter().map(|(n, u)| format!("{n} ({u})")).collect();
+    let _ = writeln!(
+        md,
+        "| window | {} |
+|---|{}",
+        heads.join(" | "),
+        "---|".repeat(heads.len())
+    );
+    for w in windows {
+        let cells: Vec<String> = names
+            .iter()
+            .map(|(n, _)| {
+                let q = per_period.iter().find(|q| q.quantity == *n && q.window == w);
+                match q.and_then(|q| q.estimate) {
+                    Some(e) => format!(
+                        "{} ({})",
+                        with_band(&e),
+                        e.order
+                            .filter(|_| e.convergence == gci::Convergence::Monotone)
+                            .map_or("c".into(), |p| format!("{p:.1}"))
+                    ),
+                    None => "—".into(),
+                }
+            })
+            .collect();
+        let _ = writeln!(md, "| {w} | {} |", cells.join(" | "));
+    }
+    let _ = writeln!(md, "
+(c): the conservative GCI (the levels do not converge monotonically at an order in [0.5, 4], or two levels); the next table says which.");
+}
+
 /// spacing.md, with its figures written into `stage`.
 pub fn markdown(base: &LoadedCase, record: &StudyRecord, done: &[Done], stage: &Path) -> Result<String, String> {
     let mut md = String::new();
     levels_md(base, record, &mut md);
+    periods_md(&record.quantities, &mut md);
     estimates_md(record, &record.quantities, &mut md);
     let figures = band_figures(record, stage)?.into_iter().chain(overlays(base, done, stage)?);
     let _ = writeln!(md, "\n## Figures\n");
