@@ -207,13 +207,7 @@ fn periods_md(quantities: &[QuantityRecord], md: &mut String) {
             .map(|(n, _)| {
                 let q = per_period.iter().find(|q| q.quantity == *n && q.window == w);
                 match q.and_then(|q| q.estimate) {
-                    Some(e) => format!(
-                        "{} ({})",
-                        with_band(&e),
-                        e.order
-                            .filter(|_| e.convergence == gci::Convergence::Monotone)
-                            .map_or("c".into(), |p| format!("{p:.1}"))
-                    ),
+                    Some(e) => format!("{} ({})", with_band(&e), order_mark(&e)),
                     None => "—".into(),
                 }
             })
@@ -222,6 +216,16 @@ fn periods_md(quantities: &[QuantityRecord], md: &mut String) {
     }
     let _ = writeln!(md, "
 (c): the conservative GCI (the levels do not converge monotonically at an order in [0.5, 4], or two levels); the next table says which.");
+}
+
+/// The observed order of a standard estimate, "c" for the conservative form, "=" for levels
+/// that agree exactly.
+fn order_mark(e: &Estimate) -> String {
+    match (e.convergence, e.order) {
+        (gci::Convergence::Monotone, Some(p)) => format!("{p:.1}"),
+        (gci::Convergence::Unchanged, _) => "=".into(),
+        _ => "c".into(),
+    }
 }
 
 /// spacing.md, with its figures written into `stage`.
