@@ -146,7 +146,11 @@ fn estimates_md(record: &StudyRecord, quantities: &[QuantityRecord], md: &mut St
                 e.order.map_or("—".into(), |p| format!("{p:.2}")),
                 e.extrapolated.map_or("—".into(), four),
                 with_band(e),
-                format!("{:.1} %", Num(100.0 * e.gci / e.value.abs())),
+                {
+                    let pct = 100.0 * e.gci / e.value.abs();
+                    let d = decimals(pct, 1);
+                    format!("{:.d$} %", Num(pct))
+                },
                 e.convergence.note().to_string(),
             ),
             None => ("—".into(), "—".into(), "—".into(), "—".into(), "fewer than two levels measured it".into()),
