@@ -9,8 +9,10 @@
 //! - monotone with an observed order p in [`ORDER_RANGE`]: Fs = 1.25, GCI = Fs |ε₂₁| / (r₂₁ᵖ − 1),
 //!   the extrapolated value (r₂₁ᵖ φ₁ − φ₂) / (r₂₁ᵖ − 1);
 //! - otherwise (oscillating, diverging, an order outside the range, or two levels only) the
-//!   conservative form: Fs = 3 with the order taken as 1, on the larger of the last two
-//!   differences, GCI = 3 max(|ε₂₁|, |ε₃₂|) / (r₂₁ − 1), and no extrapolated value.
+//!   conservative form: Fs = 3 with the order taken as 1, on the larger of the two finer pairs'
+//!   error estimates, GCI = 3 max(|ε₂₁| / (r₂₁ − 1), |ε₃₂| / (r₃₂ − 1)) (two levels:
+//!   3 |ε₂₁| / (r₂₁ − 1)), and no extrapolated value. An order above the range is no better: the
+//!   levels are then not in the asymptotic range, and a small ε₂₁ is a coincidence.
 
 use serde::{Deserialize, Serialize};
 
@@ -84,19 +86,20 @@ pub fn estimate(levels: &[(f64, f64)]) -> Option<Estimate> {
     let (h2, f2) = l[1];
     let r21 = h2 / h1;
     let e21 = f2 - f1;
-    let conservative = |convergence: Convergence, largest: f64| Estimate {
+    // The first-order error estimate of the finest level, or the larger of the two finer pairs'.
+    let conservative = |convergence: Convergence, first_order: f64| Estimate {
         value: f1,
-        gci: FS_CONSERVATIVE * largest / (r21 - 1.0),
+        gci: FS_CONSERVATIVE * first_order,
         safety: FS_CONSERVATIVE,
         order: None,
         extrapolated: None,
         convergence,
     };
     let Some(&(h3, f3)) = l.get(2) else {
-        return Some(conservative(Convergence::TwoLevels, e21.abs()));
+        return Some(conservative(Convergence::TwoLevels, e21.abs() / (r21 - 1.0)));
     };
     let (r32, e32) = (h3 / h2, f3 - f2);
-    let largest = e21.abs().max(e32.abs());
+    let largest = (e21.abs() / (r21 - 1.0)).max(e32.abs() / (r32 - 1.0));
     if e21 == 0.0 && e32 == 0.0 {
         return Some(Estimate {
             value: f1,
@@ -193,7 +196,7 @@ mod tests {
     }
 
     /// Oscillating, diverging, too fast and two-level sequences are flagged and get the
-    /// conservative band 3 max(|ε₂₁|, |ε₃₂|)/(r₂₁ − 1), with no extrapolation.
+    /// conservative band 3 max(|ε₂₁|/(r₂₁ − 1), |ε₃₂|/(r₃₂ − 1)), with no extrapolation.
     #[test]
     fn what_does_not_converge_monotonically_is_flagged_and_bounded_conservatively() {
         let osc = estimate(&[(0.04, 1.0), (0.02, 1.2), (0.01, 1.1)]).unwrap();
@@ -206,6 +209,12 @@ mod tests {
         let fast = estimate(&manufactured(1.0, 1.0, 6.0, &[0.4, 0.2, 0.1])).unwrap();
         assert_eq!(fast.convergence, Convergence::OrderOutOfRange);
         assert!((fast.order.unwrap() - 6.0).abs() < 1e-9 && fast.extrapolated.is_none(), "{fast:?}");
+        // Not in the asymptotic range: the coarser pair's difference bounds it.
+        assert!((fast.gci - 3.0 * (0.4f64.powi(6) - 0.2f64.powi(6))).abs() < 1e-12, "{fast:?}");
+        // Unequal ratios (r₂₁ = 4/3, r₃₂ = 1.5): each pair's difference over its own ratio − 1.
+        let uneven = estimate(&[(0.03, 0.95), (0.02, 1.05), (0.015, 1.0)]).unwrap();
+        assert_eq!(uneven.convergence, Convergence::Oscillating);
+        assert!((uneven.gci - 3.0 * (0.1f64 / 0.5).max(0.05 / (1.0 / 3.0))).abs() < 1e-9, "{uneven:?}");
         let two = estimate(&[(0.02, 1.0), (0.01, 1.1)]).unwrap();
         assert_eq!(two.convergence, Convergence::TwoLevels);
         assert!((two.gci - 0.3).abs() < 1e-12 && two.value == 1.1, "{two:?}");

@@ -166,7 +166,7 @@ fn estimates_md(record: &StudyRecord, quantities: &[QuantityRecord], md: &mut St
     }
     let _ = writeln!(
         md,
-        "\nOrder, extrapolation and GCI from the three finest levels that measured the quantity (Roache's grid convergence index, Celik et al. 2008): where they converge monotonically at an order p in [{}, {}], GCI = {} |φ₁ − φ₂| / (r₂₁ᵖ − 1) and the extrapolated value (r₂₁ᵖ φ₁ − φ₂)/(r₂₁ᵖ − 1); otherwise (noted) the conservative GCI = {} max(|φ₁ − φ₂|, |φ₂ − φ₃|) / (r₂₁ − 1), the order taken as 1, and no extrapolation. φ₁ is the finest level's value, r₂₁ the ratio of the two finest spacings. p2p: peak-to-peak over the window. Definitions: docs/outputs.md, \"Spacing study\".",
+        "\nOrder, extrapolation and GCI from the three finest levels that measured the quantity (Roache's grid convergence index, Celik et al. 2008): where they converge monotonically at an order p in [{}, {}], GCI = {} |φ₁ − φ₂| / (r₂₁ᵖ − 1) and the extrapolated value (r₂₁ᵖ φ₁ − φ₂)/(r₂₁ᵖ − 1); otherwise (noted) the conservative GCI = {} max(|φ₁ − φ₂| / (r₂₁ − 1), |φ₂ − φ₃| / (r₃₂ − 1)), the order taken as 1, and no extrapolation. φ₁ is the finest level's value, r₂₁ and r₃₂ the ratios of the spacings of the levels 2 to 1 and 3 to 2. p2p: peak-to-peak over the window. Definitions: docs/outputs.md, \"Spacing study\".",
         gci::ORDER_RANGE[0],
         gci::ORDER_RANGE[1],
         gci::FS_THREE_LEVELS,
