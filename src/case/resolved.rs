@@ -26,8 +26,9 @@ pub struct Resolved {
     pub output_every: u64,
     /// Steps between two snapshots; None when snapshots are off.
     pub snapshot_every: Option<u64>,
-    /// When the shaking starts, s: a record's `excitation.start`, otherwise the end of the
-    /// settling (with no excitation too: the motion after the settling is the run's own).
+    /// When the shaking starts, s: the earliest start of the components that shake, x, y or z
+    /// (`Excitation::start_time`: a record's `start`, otherwise the end of the settling); with
+    /// no excitation the end of the settling (the motion after it is the run's own).
     pub excitation_start: f64,
     /// The wave gauges' (x, z): one half a spacing inside each side wall (at the first fluid
     /// column; in 3-D on the line z = depth_z/2 through the tank's axis, where the walls face
@@ -82,10 +83,7 @@ impl Resolved {
 
 /// When the shaking starts (see `Resolved::excitation_start`).
 fn excitation_start(c: &Case) -> f64 {
-    match c.excitation.kind {
-        ExcitationKind::Record => c.excitation.start.unwrap_or(c.time.settling),
-        ExcitationKind::None | ExcitationKind::Sinusoid => c.time.settling,
-    }
+    c.first_shaking().map_or(c.time.settling, |(_, _, start)| start)
 }
 
 /// The speed of sound that bounds the time step, c₀ = √(γB/ρ0).
@@ -144,5 +142,41 @@ pub(crate) fn cfl_limit(c: &Case) -> f64 {
             let force = 0.25 * (h / (c.gravity + peak.abs())).sqrt();
             acoustic.min(viscous).min(force)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cylinder(overrides: &[&str]) -> Case {
+        let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+        Case::from_text("cylinder", include_str!("../../cases/cylinder-lab.toml"), &o).unwrap().case
+    }
+
+    /// The shaking starts with the first component that shakes, whichever axis: a record along
+    /// z (or y) that starts before the x sinusoid's settling sets the start, and so does one
+    /// alone; with nothing shaking it is the end of the settling.
+    #[test]
+    fn the_excitation_starts_with_the_first_component_that_shakes() {
+        let record = |axis: &str, start: &str| {
+            [
+                format!("{axis}.kind=\"record\""),
+                format!("{axis}.file=\"a.csv\""),
+                format!("{axis}.format=\"csv\""),
+                format!("{axis}.start={start}"),
+            ]
+        };
+        assert_eq!(Resolved::of(&cylinder(&[])).excitation_start, 1.0);
+        let z = record("excitation_z", "0.4");
+        let c = cylinder(&z.iter().map(String::as_str).collect::<Vec<_>>());
+        assert_eq!(Resolved::of(&c).excitation_start, 0.4);
+        let mut y: Vec<String> = record("excitation_y", "1.5").to_vec();
+        y.push("excitation.kind=\"none\"".into());
+        let c = cylinder(&y.iter().map(String::as_str).collect::<Vec<_>>());
+        assert_eq!(Resolved::of(&c).excitation_start, 1.5);
+        assert_eq!(c.first_shaking().map(|f| f.0), Some("excitation_y"));
+        let c = cylinder(&["excitation.kind=\"none\""]);
+        assert_eq!((Resolved::of(&c).excitation_start, c.first_shaking().is_none()), (1.0, true));
     }
 }
