@@ -1,6 +1,7 @@
 //! `sloshsph check CASE`: validates a case without running it and says what a run would do.
 
 use sloshsph_case::excitation::Forcing;
+use sloshsph_case::numbers::{derived, excerpt, short};
 use sloshsph_case::{Case, ExcitationKind, LoadedCase, NegativePressure, Resolved};
 use std::fmt::Write as _;
 
@@ -44,9 +45,10 @@ pub fn stability_warnings((case, r): (&Case, &Resolved)) -> Vec<String> {
                 .to_string(),
         ),
         NegativePressure::Clamp if cfl > TESTED_ACOUSTIC_CFL => w.push(format!(
-            "c₀·dt/h = {cfl:.3} is above {TESTED_ACOUSTIC_CFL}, the largest acoustic Courant number at which \
+            "c₀·dt/h = {} is above {TESTED_ACOUSTIC_CFL}, the largest acoustic Courant number at which \
              scheme.negative_pressure = \"clamp\" has been shown stable (docs/scheme.md): a smaller time.dt, or \
-             time.dt = \"cfl\", is safer"
+             time.dt = \"cfl\", is safer",
+            derived(cfl)
         )),
         NegativePressure::Clamp => {}
     }
@@ -68,7 +70,9 @@ fn above_acoustic_limit((case, r): (&Case, &Resolved), ratio: f64) -> Option<Str
         "outside what docs/scheme.md measured as stable: see the warning below".to_string()
     };
     Some(format!(
-        "({ratio:.2}× acoustic: the limit 0.25 h/c0 is an acoustic Courant number of 0.25; this dt gives c0·dt/h = {cfl:.3}, {verdict})"
+        "({}× acoustic: the limit 0.25 h/c0 is an acoustic Courant number of 0.25; this dt gives c0·dt/h = {}, {verdict})",
+        derived(ratio),
+        derived(cfl)
     ))
 }
 
@@ -91,25 +95,32 @@ pub fn check(loaded: &LoadedCase, gpu_adapter: Option<Option<&str>>) -> Result<(
     let lim = step_limits((case, r), fmax);
     let gpu_bytes = core.gpu_memory_bytes(case);
     let mut s = String::new();
-    let _ = writeln!(s, "case {}: valid", case.name);
+    let _ = writeln!(s, "case {}: valid", excerpt(&case.name));
     let _ = writeln!(s, "particles: {} fluid + {} wall = {n}", layout.n_fluid, layout.n_wall);
-    let _ = writeln!(s, "h = {:.5} m (support {:.5} m), spacing {} m", r.h, 2.0 * r.h, case.particles.spacing);
-    let _ = writeln!(s, "dt = {dt:.4e} s, {steps} steps to t = {} s", case.time.end);
     let _ = writeln!(
         s,
-        "time-step limits: acoustic 0.25 h/c0 = {:.3e} s (c0 = {} m/s), viscous 0.125 h² ρ/μ = {:.3e} s, force 0.25 √(h/|f|) = {:.3e} s (|f|max = {fmax:.3} m/s²)",
-        lim.acoustic,
-        sloshsph_case::numbers::short(r.acoustic_speed),
-        lim.viscous,
-        lim.force
+        "h = {} m (support {} m), spacing {} m",
+        derived(r.h),
+        derived(2.0 * r.h),
+        short(case.particles.spacing)
+    );
+    let _ = writeln!(s, "dt = {} s, {steps} steps to t = {} s", derived(dt), short(case.time.end));
+    let _ = writeln!(
+        s,
+        "time-step limits: acoustic 0.25 h/c0 = {} s (c0 = {} m/s), viscous 0.125 h² ρ/μ = {} s, force 0.25 √(h/|f|) = {} s (|f|max = {} m/s²)",
+        derived(lim.acoustic),
+        derived(r.acoustic_speed),
+        derived(lim.viscous),
+        derived(lim.force),
+        derived(fmax)
     );
     let _ = writeln!(
         s,
-        "dt against them: {:.2}× acoustic (c0·dt/h = {:.3}), {:.2e}× viscous, {:.2}× force",
-        dt / lim.acoustic,
-        r.acoustic_cfl,
-        dt / lim.viscous,
-        dt / lim.force
+        "dt against them: {}× acoustic (c0·dt/h = {}), {}× viscous, {}× force",
+        derived(dt / lim.acoustic),
+        derived(r.acoustic_cfl),
+        derived(dt / lim.viscous),
+        derived(dt / lim.force)
     );
     if let Some(why) = above_acoustic_limit((case, r), dt / lim.acoustic) {
         let _ = writeln!(s, "  {why}");
@@ -123,15 +134,15 @@ pub fn check(loaded: &LoadedCase, gpu_adapter: Option<Option<&str>>) -> Result<(
     let cpu_bytes = n as u64 * (2 * 8 * 3 + 4 * 6 + 16 + 8 + 4 + 8 + 21 * 12) + cells * 16;
     let _ = writeln!(
         s,
-        "memory: GPU ≈ {:.1} MiB ({:.0} B per particle), CPU ≈ {:.1} MiB",
-        gpu_bytes as f64 / 1048576.0,
-        gpu_bytes as f64 / n as f64,
-        cpu_bytes as f64 / 1048576.0
+        "memory: GPU ≈ {} MiB ({} B per particle), CPU ≈ {} MiB",
+        derived(gpu_bytes as f64 / 1048576.0),
+        derived(gpu_bytes as f64 / n as f64),
+        derived(cpu_bytes as f64 / 1048576.0)
     );
     let _ = if layout.dim == 3 {
-        writeln!(s, "grid: {nx} × {ny} × {nz} cells of {:.5} m", layout.grid_cell)
+        writeln!(s, "grid: {nx} × {ny} × {nz} cells of {} m", derived(layout.grid_cell))
     } else {
-        writeln!(s, "grid: {nx} × {ny} cells of {:.5} m", layout.grid_cell)
+        writeln!(s, "grid: {nx} × {ny} cells of {} m", derived(layout.grid_cell))
     };
     let mut gpu_failure = None;
     if let Some(adapter) = gpu_adapter {
@@ -161,16 +172,18 @@ fn max_body_force((case, r): (&Case, &Resolved), forcing: &Forcing) -> f64 {
 fn excitation_line(case: &Case, forcing: &Forcing) -> String {
     match (&case.excitation.kind, forcing) {
         (ExcitationKind::Record, Forcing::Record { record, scale, start }) => format!(
-            "record {} ({} samples, {:.2} s), scale {scale}, from t = {start} s",
+            "record {} ({} samples, {} s), scale {}, from t = {} s",
             case.excitation.file.as_deref().unwrap_or(""),
             record.t.len(),
-            record.duration()
+            derived(record.duration()),
+            short(*scale),
+            short(*start)
         ),
         (ExcitationKind::Sinusoid, _) => format!(
             "sinusoid A = {} m, ω = {} rad/s from t = {} s",
-            case.excitation.amplitude.unwrap_or(0.0),
-            case.excitation.omega.unwrap_or(0.0),
-            case.time.settling
+            short(case.excitation.amplitude.unwrap_or(0.0)),
+            short(case.excitation.omega.unwrap_or(0.0)),
+            short(case.time.settling)
         ),
         _ => "none".to_string(),
     }

@@ -322,8 +322,10 @@ fn print_written(w: &crate::written::Written) {
 fn report_in(run_dir: &std::path::Path) -> Result<crate::written::Written, (u8, String)> {
     let code = |e: crate::exit::RunError| (e.exit_code(), e.to_string());
     let mut owner = crate::run_dir::RunDir::open(run_dir).map_err(code)?;
+    // The run's files are input: an edited one is refused before anything is written.
+    let record = crate::run_files::read_run(run_dir).map_err(|e| (exit::BAD_INPUT, e))?;
     let stage = crate::staging::Staging::new(&mut owner).map_err(code)?;
-    let staged = crate::report::report(run_dir, stage.path()).map_err(|e| (exit::FAILED, e))?;
+    let staged = crate::report::report(run_dir, record, stage.path()).map_err(|e| (exit::FAILED, e))?;
     stage.publish(&mut owner).map_err(code)?;
     Ok(crate::written::Written { path: run_dir.join("report").join("report.md"), left_out: staged.left_out })
 }
@@ -341,7 +343,8 @@ fn compare_in(
     for d in run_dirs {
         crate::compare::RunSeries::load(d).map_err(|e| (exit::BAD_INPUT, e))?;
     }
-    let mut owner = crate::run_dir::RunDir::create(out, force).map_err(code)?;
+    let mut owner =
+        crate::run_dir::RunDir::create(out, crate::run_dir::Kind::Compare, force, run_dirs).map_err(code)?;
     let stage = crate::staging::Staging::new(&mut owner).map_err(code)?;
     let staged = crate::compare::compare(run_dirs, stage.path()).map_err(|e| (exit::BAD_INPUT, e))?;
     stage.publish(&mut owner).map_err(code)?;
@@ -356,6 +359,10 @@ pub fn main() -> ExitCode {
         // SAFETY: no other thread exists yet, so nothing reads the environment concurrently.
         unsafe { std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir()) };
     }
+    // A file-size limit (`ulimit -f`) would kill the process mid-row with SIGXFSZ: ignored, the
+    // write fails with EFBIG instead and the run stops as on a full disk (exit 4, whole rows).
+    // SAFETY: setting a signal to SIG_IGN, before any other thread exists.
+    unsafe { libc::signal(libc::SIGXFSZ, libc::SIG_IGN) };
     let cli = Cli::parse();
     match cli.command {
         Command::Sweep(args) => crate::sweep::cli::main(args),
@@ -493,6 +500,18 @@ fn cmd_bench(
     if factors.is_empty() || factors.contains(&0) || steps == 0 {
         return fail(exit::BAD_INPUT, "--factors must be positive integers and --steps at least 1");
     }
+    let max_steps = sloshsph_case::validate::MAX_STEPS;
+    if steps.checked_add(warmup).is_none_or(|n| n as f64 > max_steps) {
+        return fail(
+            exit::BAD_INPUT,
+            format!(
+                "--steps {} and --warmup {} make more than the limit of {} steps of one run",
+                sloshsph_case::numbers::count(steps as f64),
+                sloshsph_case::numbers::count(warmup as f64),
+                sloshsph_case::numbers::count(max_steps)
+            ),
+        );
+    }
     if [out.clone(), out.with_extension("svg")].iter().any(|p| std::fs::symlink_metadata(p).is_ok()) {
         return fail(
             exit::BAD_INPUT,
@@ -581,7 +600,8 @@ fn cmd_study(study: Study) -> ExitCode {
     };
     let out = out.unwrap_or_else(|| PathBuf::from(format!("{}-spacing", loaded.case.output.directory)));
     let code = |e: crate::exit::RunError| fail(e.exit_code(), e);
-    let mut owner = match crate::run_dir::RunDir::create(&out, force) {
+    let inputs = crate::inputs::of_case(&loaded);
+    let mut owner = match crate::run_dir::RunDir::create(&out, crate::run_dir::Kind::Study, force, &inputs) {
         Ok(o) => o,
         Err(e) => return code(e),
     };

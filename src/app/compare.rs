@@ -40,16 +40,10 @@ pub struct PeriodPeaks {
 }
 
 impl RunSeries {
-    /// Reads RUN_DIR/summary.json and RUN_DIR/timeseries.csv.
+    /// Reads RUN_DIR/summary.json and RUN_DIR/timeseries.csv, checked (`run_files::read_run`).
     pub fn load(dir: &Path) -> Result<Self, String> {
-        let summary = crate::run_files::read_json(&dir.join("summary.json"))?;
-        let case: Case = serde_json::from_value(summary["case"].clone())
-            .map_err(|e| format!("{}/summary.json: case: {e}", dir.display()))?;
-        let rows: Vec<TimeseriesRow> = crate::run_files::read_csv(&dir.join("timeseries.csv"))?;
-        if rows.is_empty() {
-            return Err(format!("{}/timeseries.csv has no rows", dir.display()));
-        }
-        Self::new(dir, case, rows)
+        let record = crate::run_files::read_run(dir)?;
+        Self::new(dir, record.case, record.rows)
     }
 
     /// From a run's case and rows (the report has read them already): adds linear theory. A
@@ -140,10 +134,13 @@ impl RunSeries {
         let (period, t0) = self.period_and_start();
         let end = self.rows.last().map_or(0.0, |r| r.t);
         Some(format!(
-            "{} ({}): no complete forcing period (T = {period:.3} s from t = {t0} s): its last output row is at t = {end:.2} s; a run with time.end ≥ {} s has one",
+            "{} ({}): no complete forcing period (T = {} s from t = {} s): its last output row is at t = {} s; a run with time.end ≥ {} s has one",
             self.label(),
             self.dir.display(),
-            time_end_reaching(&self.case, t0 + period)
+            crate::numbers::derived(period),
+            crate::numbers::short(t0),
+            crate::numbers::short(end),
+            time_end_reaching(t0 + period)
         ))
     }
 
@@ -155,11 +152,10 @@ impl RunSeries {
 
 const COLOURS: [RGBColor; 4] = [BLUE, RED, MAGENTA, BLACK];
 
-/// The time.end, s, rounded up to 0.01 s, of a run of `case` whose output rows reach `t` (its
-/// last row comes one output interval before its end at most).
-pub fn time_end_reaching(case: &Case, t: f64) -> String {
-    let end = ((t + case.output.timeseries_interval) * 100.0 - 1e-6).ceil() / 100.0;
-    crate::plot::tick_label(end, 0.2)
+/// The time.end, s, rounded up to 0.01 s, of a run whose output rows reach `t` (its last row
+/// is the state at time.end).
+pub fn time_end_reaching(t: f64) -> String {
+    crate::numbers::short((t * 100.0 - 1e-6).ceil() / 100.0)
 }
 
 /// Writes the comparison of `dirs` into `out` (a staging directory, `crate::staging`); returns

@@ -141,7 +141,7 @@ pub fn for_run(dir: &Path, case: &Case) -> Result<Design, String> {
             force_right: mean(|s| s.force_right),
         }
     };
-    let sph = peaks(&sph, from_t, &settled).ok_or_else(|| before_the_shaking(case, last.t, from_t))?;
+    let sph = peaks(&sph, from_t, &settled).ok_or_else(|| before_the_shaking(last.t, from_t))?;
     let (two_mass, linear) = models(case, last.step)?;
     let m = model(case);
     Ok(Design {
@@ -165,10 +165,12 @@ pub fn for_run(dir: &Path, case: &Case) -> Result<Design, String> {
 
 /// Why a run that ends at `end` has no design quantities: it ends before the shaking starts at
 /// `from_t`; and the time.end that gives them (an output row at or after `from_t`).
-fn before_the_shaking(case: &Case, end: f64, from_t: f64) -> String {
-    let need = ((from_t + case.output.timeseries_interval) * 100.0 - 1e-6).ceil() / 100.0;
+fn before_the_shaking(end: f64, from_t: f64) -> String {
     format!(
-        "the run's output ends at t = {end:.2} s, before the shaking starts at t = {from_t} s (they are peaks over the shaking); a run with time.end ≥ {need} s gives them"
+        "the run's output ends at t = {} s, before the shaking starts at t = {} s (they are peaks over the shaking); a run with time.end ≥ {} s gives them",
+        crate::numbers::short(end),
+        crate::numbers::short(from_t),
+        crate::compare::time_end_reaching(from_t)
     )
 }
 
@@ -201,7 +203,7 @@ pub fn models(case: &Case, steps: u64) -> Result<(Quantities, Quantities), Strin
         .enumerate()
         .map(|(k, s)| sample(k as f64 * dt, (s.eta_left, s.eta_right), (s.force_left, s.force_right), None))
         .collect();
-    let none = || before_the_shaking(case, steps as f64 * dt, from_t);
+    let none = || before_the_shaking(steps as f64 * dt, from_t);
     Ok((peaks(&two, from_t, &still).ok_or_else(none)?, peaks(&lin, from_t, &still).ok_or_else(none)?))
 }
 

@@ -1,8 +1,11 @@
 //! Numbers as the reports print them: `Num(x)` formats like `x` (precision, `+` flag, width),
 //! except that a value that is zero to the printed precision is printed as 0, never "-0.0000"
-//! or "+0.0".
+//! or "+0.0", and a value of 10⁶ or more as `short` says it (`1.23457e7`).
 
 use std::fmt;
+
+/// The one formatter of numbers and quoted inputs in messages (the case crate's, shared).
+pub use sloshsph_case::numbers::{count, derived, excerpt, short};
 
 /// An `f64` that never prints as a negative (or signed) zero.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -11,8 +14,10 @@ pub struct Num(pub f64);
 impl fmt::Display for Num {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let v = self.0;
-        if !v.is_finite() {
-            return pad(f, &format!("{v}"));
+        // A table's fixed decimals would spell out every digit of a huge value (a blow-up's):
+        // from 10⁶ on it is said as messages say it, with an exponent.
+        if !v.is_finite() || v.abs() >= 1e6 {
+            return pad(f, &short(v));
         }
         let digits = match f.precision() {
             Some(p) => format!("{:.*}", p, v.abs()),
@@ -55,5 +60,6 @@ mod tests {
         assert_eq!(format!("{:8.1}", Num(-3.0)), "    -3.0");
         assert_eq!(format!("{:.2}", Num(f64::NAN)), "NaN");
         assert_eq!(format!("{}", Num(-0.0)), "0");
+        assert_eq!(format!("{:.4}", Num(-1.00000006789e23)), "-1e23");
     }
 }

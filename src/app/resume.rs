@@ -49,12 +49,13 @@ pub fn plan(dir: &Path, overrides: &[String]) -> Result<ResumePlan, RunError> {
             header.dt, r.dt, header.step, header.dt, header.dt
         )));
     }
-    if header.step >= r.steps {
+    // At step `steps` the state at time.end is still to be measured: that is left to run.
+    if header.step > r.steps {
         return Err(bad(format!(
             "the checkpoint is at step {} (t = {} s); time.end = {} s is step {}: nothing is left to run (give a later time.end)",
             header.step,
-            header.step as f64 * header.dt,
-            case.time.end,
+            sloshsph_case::numbers::short(header.step as f64 * header.dt),
+            sloshsph_case::numbers::short(case.time.end),
             r.steps
         )));
     }

@@ -8,6 +8,7 @@ use crate::run_dir::RunDir;
 use crate::theory::{Housner, Side};
 use serde::Serialize;
 use sloshsph_case::LoadedCase;
+use sloshsph_case::numbers::{derived, excerpt};
 use sloshsph_facade::wall_loads::{self, BaseLoads, Component};
 use sloshsph_facade::{
     BATCH_STEPS, BackendChoice, Fault, ProbeSteps, Restore, Solver, StateBytes, StepError, StepProbes,
@@ -81,7 +82,8 @@ pub static STOP: AtomicBool = AtomicBool::new(false);
 pub fn run_case(loaded: &LoadedCase, opts: &RunOptions) -> Result<Summary, RunError> {
     let record_hash = crate::resume::record_hash(&loaded.case).map_err(RunError::BadInput)?;
     let sim = start_simulation(loaded, opts, None)?;
-    let mut dir = RunDir::create(&opts.out_dir, opts.force)?;
+    let inputs = crate::inputs::of_case(loaded);
+    let mut dir = RunDir::create(&opts.out_dir, crate::run_dir::Kind::Run, opts.force, &inputs)?;
     dir.subdir(crate::output::SNAPSHOT_DIR)?;
     let ts = CsvOut::create(dir.claim("timeseries.csv")?)?;
     let wp = CsvOut::create(dir.claim("wall_pressure.csv")?)?;
@@ -247,22 +249,26 @@ impl<'a> Run<'a> {
         self.backend_note = self.sim.note().map(crate::auto_note::note);
         let (case, r, layout) = (&self.loaded.case, &self.loaded.resolved, self.sim.layout());
         self.say(format!(
-            "case {} ({}): {} fluid + {} wall = {} particles, h = {:.4} m, dt = {:.3e} s, {} steps, acoustic CFL c0·dt/h = {:.3} (c0 = {:.2} m/s), backend {}",
-            case.name,
+            "case {} ({}): {} fluid + {} wall = {} particles, h = {} m, dt = {} s, {} steps, acoustic CFL c0·dt/h = {} (c0 = {} m/s), backend {}",
+            excerpt(&case.name),
             self.loaded.file,
             layout.n_fluid,
             layout.n_wall,
             layout.particles(),
-            r.h,
-            r.dt,
+            derived(r.h),
+            derived(r.dt),
             r.steps,
-            self.resolved.acoustic_cfl,
-            self.resolved.acoustic_speed,
+            derived(self.resolved.acoustic_cfl),
+            derived(self.resolved.acoustic_speed),
             self.sim.describe()
         ));
         if let Some(note) = &self.backend_note {
             self.say(note.clone());
         }
+        let per_particle = crate::cores::of(case).state_bytes_per_particle(case.scheme.kind) as u64;
+        let reserve =
+            crate::reserve::needed(self.loaded, layout.particles() as u64, layout.watched() as u64, per_particle);
+        crate::reserve::make(&mut self.dir, reserve);
         let started = Instant::now();
         let outcome = self.steps(n, &started).and_then(|o| self.finish_rows(o));
         match outcome {
@@ -285,23 +291,41 @@ impl<'a> Run<'a> {
         Ok(o)
     }
 
-    /// After a write failed: the CSVs are cut back to their last whole row, the state at the
-    /// start of the batch is left as the checkpoint and the summary says why (each best effort:
-    /// the disk may still be full).
+    /// After a write failed: the CSVs are cut back to their last whole row, the reserve is
+    /// freed, the state at the start of the batch is left as the checkpoint and the summary says
+    /// why and how to go on (each best effort: the disk may still be full).
     fn abandon(mut self, e: RunError, started: &Instant) -> RunError {
         self.ts.abandon();
         self.wp.abandon();
         self.gs.abandon();
-        if let Some((state, header)) = self.last_good.take()
-            && let Ok(path) = self.dir.claim(crate::checkpoint::FILE)
-        {
-            let _ = crate::checkpoint::write(&path, &header, &state);
-        }
-        let summary = self.make_summary(Outcome::Failed(e.to_string()), started);
+        crate::reserve::release(&mut self.dir);
+        let saved = match self.last_good.take() {
+            Some((state, header)) => self
+                .dir
+                .claim(crate::checkpoint::FILE)
+                .map_err(|e| e.to_string())
+                .and_then(|path| crate::checkpoint::write(&path, &header, &state))
+                .map(|()| header.step),
+            None => Err("no step was computed".into()),
+        };
+        let out = self.opts.out_dir.display();
+        let how = match saved {
+            Ok(step) => format!(
+                "{e}. The state of step {step} (t = {} s) is in checkpoint.bin: free space (or raise the file-size limit), then `sloshsph run --resume {out}` continues from it",
+                sloshsph_case::numbers::short(self.loaded.resolved.time_of(step))
+            ),
+            Err(why) => format!(
+                "{e}. No checkpoint could be written ({why}): free space (or raise the file-size limit), then run the case again with `--out {out} --force`"
+            ),
+        };
+        let summary = self.make_summary(Outcome::Failed(how.clone()), started);
         if let Ok(path) = self.dir.claim("summary.json") {
             let _ = output::json_text(&summary).and_then(|t| crate::run_dir::write_atomic(&path, &t));
         }
-        e
+        match e {
+            RunError::Io(_) => RunError::Io(how),
+            other => other,
+        }
     }
 
     /// Steps per batch: GPU_BATCH on the GPU (one submission each); on the CPU at most about
@@ -319,8 +343,10 @@ impl<'a> Run<'a> {
         let progress = Progress::new(self.opts.quiet, self.first_step, steps, case.time.end);
         let mut last_report = Instant::now();
         let mut batch = Vec::with_capacity(BATCH_STEPS);
+        // Steps 0 … steps − 1 advance the state; step `steps` is computed for its probes and
+        // snapshot only: the state at time.end, the run's last row (its advance is never used).
         let outcome = loop {
-            if n >= steps {
+            if n > steps {
                 break Outcome::Completed;
             }
             let end = self.batch_end(n);
@@ -339,13 +365,13 @@ impl<'a> Run<'a> {
                 break self.fail_from_last_good(e)?;
             }
             // Snapshots every snapshot interval, and at the run's last step whatever the interval
-            // (so that the final state is always there, also when time.end is not a multiple).
+            // (so that the state at time.end is always there, also when it is not a multiple).
             let last = end - 1;
-            if self.loaded.resolved.snapshot_every.is_some_and(|k| last.is_multiple_of(k) || end == steps) {
+            if self.loaded.resolved.snapshot_every.is_some_and(|k| last.is_multiple_of(k) || last == steps) {
                 self.write_snapshot(last)?;
             }
             n = end;
-            progress.update(n, r.time_of(n), started, &mut last_report);
+            progress.update(n.min(steps), r.time_of(n.min(steps)), started, &mut last_report);
             if let Some(o) = self.checkpoint_if_due(n, steps)? {
                 break o;
             }
@@ -355,10 +381,11 @@ impl<'a> Run<'a> {
     }
 
     /// The end of the batch from step `n`: at most `batch_len` steps, ending at the next
-    /// snapshot step (so that its state can be read) and at the next checkpoint step.
+    /// snapshot step (so that its state can be read) and at the next checkpoint step; the last
+    /// batch ends after step `steps`, the state at time.end.
     fn batch_end(&self, n: u64) -> u64 {
         let (case, r) = (&self.loaded.case, &self.loaded.resolved);
-        let mut end = r.steps.min(n + self.batch_len());
+        let mut end = (r.steps + 1).min(n + self.batch_len());
         if let Some(k) = r.snapshot_every {
             let next = n.div_ceil(k) * k;
             if next < end {
@@ -375,7 +402,6 @@ impl<'a> Run<'a> {
     /// rows whose window is complete.
     fn record(&mut self, n: u64, batch: &[StepProbes]) -> Result<(), String> {
         let r = &self.loaded.resolved;
-        let every = r.output_every;
         for (i, probes) in batch.iter().enumerate() {
             let step = n + i as u64;
             // The steps between the output steps' windows have no probes (`ProbeSteps`).
@@ -383,7 +409,7 @@ impl<'a> Run<'a> {
                 continue;
             }
             self.history.window.push(step, probes);
-            if step.is_multiple_of(every) {
+            if self.probe_steps.is_output(step) {
                 self.history.pending.push_back(Pending {
                     step,
                     t: r.time_of(step),
@@ -404,13 +430,14 @@ impl<'a> Run<'a> {
 
     /// A step failed: the state at the start of its batch becomes the checkpoint.
     fn fail_from_last_good(&mut self, e: StepError) -> Result<Outcome, RunError> {
-        let (state, header) = self.last_good.take().expect("set before the batch");
+        let (state, header) = self.last_good.as_ref().expect("set before the batch");
         let path = self.dir.claim(crate::checkpoint::FILE)?;
-        crate::checkpoint::write(&path, &header, &state)?;
+        crate::checkpoint::write(&path, header, state)?;
         Ok(Outcome::Failed(format!(
-            "{e}. The last good state (step {}, t = {:.4} s) is in {}: `sloshsph run --resume {} --set KEY=VALUE` continues from it with a changed case",
+            "{}. The last good state (step {}, t = {} s) is in {}: `sloshsph run --resume {} --set KEY=VALUE` continues from it with a changed case",
+            e.describe(&self.loaded.case),
             header.step,
-            self.loaded.resolved.time_of(header.step),
+            sloshsph_case::numbers::short(self.loaded.resolved.time_of(header.step)),
             path.display(),
             self.opts.out_dir.display()
         )))
@@ -435,8 +462,8 @@ impl<'a> Run<'a> {
             return Ok(None);
         }
         self.say(format!(
-            "interrupted at step {n} (t = {:.4} s): checkpoint written; continue with --resume {}",
-            self.loaded.resolved.time_of(n),
+            "interrupted at step {n} (t = {} s): checkpoint written; continue with --resume {}",
+            sloshsph_case::numbers::short(self.loaded.resolved.time_of(n)),
             self.opts.out_dir.display()
         ));
         Ok(Some(Outcome::Interrupted))
@@ -554,6 +581,8 @@ impl<'a> Run<'a> {
             Outcome::Failed(m) => ("failed", Some(m)),
         };
         let r = &self.resolved;
+        // The step `steps` computed for the state at time.end is not a step done.
+        let done = sim.step().min(self.loaded.resolved.steps);
         Summary {
             case_file: self.loaded.file.clone(),
             overrides: self.loaded.overrides.clone(),
@@ -564,12 +593,11 @@ impl<'a> Run<'a> {
             resolved: *r,
             counts: Counts { fluid: layout.n_fluid, wall: layout.n_wall, total: layout.particles() },
             steps_planned: self.loaded.resolved.steps,
-            steps_done: sim.step(),
-            t_end: self.loaded.resolved.time_of(sim.step()),
+            steps_done: done,
+            t_end: self.loaded.resolved.time_of(done),
             wall_seconds: wall,
             // Only the steps this process ran (a resumed run starts at its checkpoint's step).
-            particle_steps_per_second: ((sim.step() - self.first_step) as f64 * layout.particles() as f64)
-                / wall.max(1e-9),
+            particle_steps_per_second: ((done - self.first_step) as f64 * layout.particles() as f64) / wall.max(1e-9),
             status: status.into(),
             message,
             profile: sim.profile(),
@@ -581,6 +609,7 @@ impl<'a> Run<'a> {
 
     /// Writes `summary.json` and says how the run ended.
     fn summary(mut self, o: Outcome, started: &Instant) -> Result<Summary, RunError> {
+        crate::reserve::release(&mut self.dir);
         let summary = self.make_summary(o, started);
         let path = self.dir.claim("summary.json")?;
         crate::run_dir::write_atomic(&path, &output::json_text(&summary)?)?;

@@ -1,7 +1,9 @@
-//! The owner of a run's output directory: a lock that keeps a second run out while one writes,
-//! and a manifest of every file this run (and its resumptions) wrote there. `--force` deletes
-//! exactly the files of the manifest, never a file the run did not write, and never through a
-//! symbolic link; a run never overwrites a file it did not write (docs/reliability.md).
+//! The owner of a command's output directory: a lock that keeps a second command out while one
+//! writes, and a manifest of which command owns the directory (`Kind`) and every file it (and
+//! its resumptions) wrote there. `--force` deletes exactly the files of the manifest, and only
+//! when the manifest is of the same command: never a file the command did not write, never the
+//! directory of another command or one an input lives in (`crate::inputs`), never through a
+//! symbolic link; a command never overwrites a file it did not write (docs/reliability.md).
 
 use crate::exit::RunError;
 use serde::{Deserialize, Serialize};
@@ -20,10 +22,77 @@ pub use crate::exclusive::TMP_SUFFIX;
 /// (`crate::staging`); listed in the manifest while it exists.
 pub const STAGING: &str = ".sloshsph-staging";
 
+/// The command that owns a directory: `--force` of one command never replaces the directory of
+/// another (a comparison deleting the run it compares, a run replacing a sweep).
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Kind {
+    /// `run` (and `report`, `run --resume`, which add to a run's own directory).
+    Run,
+    /// `compare --out`.
+    Compare,
+    /// `study spacing --out` (its levels are run directories inside it).
+    Study,
+    /// A sweep directory (proved by its `sweep.json`), written by `sweep collect`.
+    Sweep,
+}
+
+impl Kind {
+    /// The command, as a user types it.
+    pub fn command(self) -> &'static str {
+        match self {
+            Kind::Run => "sloshsph run",
+            Kind::Compare => "sloshsph compare",
+            Kind::Study => "sloshsph study",
+            Kind::Sweep => "sloshsph sweep",
+        }
+    }
+
+    /// The kind of a manifest written before manifests named their command: told by the file
+    /// only that command writes (None when it lists none of them).
+    fn of_files(files: &BTreeSet<String>) -> Option<Kind> {
+        [
+            ("summary.json", Kind::Run),
+            ("compare.md", Kind::Compare),
+            ("spacing.md", Kind::Study),
+            ("sweep.csv", Kind::Sweep),
+        ]
+        .into_iter()
+        .find_map(|(f, k)| files.contains(f).then_some(k))
+    }
+}
+
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
 struct Manifest {
     run_id: u64,
+    /// Absent in the manifests of earlier versions (`Kind::of_files` tells them).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    kind: Option<Kind>,
     files: BTreeSet<String>,
+}
+
+impl Manifest {
+    fn kind(&self) -> Option<Kind> {
+        self.kind.or_else(|| Kind::of_files(&self.files))
+    }
+}
+
+/// Refuses a directory whose manifest is not of `want` (exit 2): its files are another
+/// command's, which `want` never deletes or adds to.
+fn check_kind(dir: &Path, m: &Manifest, want: Kind) -> Result<(), RunError> {
+    match m.kind() {
+        Some(k) if k == want => Ok(()),
+        Some(k) => Err(RunError::BadInput(format!(
+            "{} holds the files of `{}` ({MANIFEST} says so), not of `{}`: nothing there is deleted or replaced; choose another directory",
+            dir.display(),
+            k.command(),
+            want.command()
+        ))),
+        None => Err(RunError::BadInput(format!(
+            "{}: {MANIFEST} does not say which command wrote the directory (an earlier version's, listing none of its outputs): nothing there is deleted; remove its files yourself or choose another directory",
+            dir.display()
+        ))),
+    }
 }
 
 /// A locked output directory and the files its run wrote.
@@ -143,12 +212,15 @@ fn read_manifest(dir: &Path) -> Result<Option<Manifest>, RunError> {
 }
 
 impl RunDir {
-    /// The directory of a new run. An existing directory must be empty, or with `force` hold
-    /// a manifest: then exactly the files it lists are deleted (with their temporary files).
-    pub fn create(dir: &Path, force: bool) -> Result<RunDir, RunError> {
+    /// The directory of a new output of `kind`, whose command reads `inputs` (files or
+    /// directories). An existing directory must be empty, or with `force` hold a manifest of the
+    /// same kind: then exactly the files it lists are deleted (with their temporary files). A
+    /// directory an input lives in is refused either way, before anything is touched.
+    pub fn create(dir: &Path, kind: Kind, force: bool, inputs: &[PathBuf]) -> Result<RunDir, RunError> {
         if fs::symlink_metadata(dir).is_ok() && !dir.is_dir() {
             return Err(RunError::BadInput(format!("output path {} exists and is not a directory", dir.display())));
         }
+        crate::inputs::refuse_where_inputs_live(dir, inputs)?;
         let existing = if dir.is_dir() { entries(dir)? } else { Vec::new() };
         if !existing.is_empty() && !force {
             return Err(RunError::BadInput(format!(
@@ -156,23 +228,29 @@ impl RunDir {
                 dir.display()
             )));
         }
-        if !existing.is_empty() && read_manifest(dir)?.is_none() {
-            return Err(RunError::BadInput(format!(
-                "output directory {} holds files but no {MANIFEST}: they were not written by a sloshsph run, so --force deletes nothing there; choose another --out",
-                dir.display()
-            )));
+        if !existing.is_empty() {
+            match read_manifest(dir)? {
+                None => {
+                    return Err(RunError::BadInput(format!(
+                        "output directory {} holds files but no {MANIFEST}: they were not written by sloshsph, so --force deletes nothing there; choose another --out",
+                        dir.display()
+                    )));
+                }
+                Some(m) => check_kind(dir, &m, kind)?,
+            }
         }
         fs::create_dir_all(dir).map_err(|e| RunError::Io(format!("cannot create {}: {e}", dir.display())))?;
         let lock = lock(dir)?;
-        // Read again under the lock: another run may have changed it meanwhile.
+        // Read again under the lock: another command may have changed it meanwhile.
         if let Some(old) = read_manifest(dir)? {
+            check_kind(dir, &old, kind)?;
             for f in &old.files {
                 remove_written(dir, f)?;
             }
             // The manifest's own temporary file, left by a run killed while it saved it.
             remove_temporary(dir, MANIFEST)?;
         }
-        Self::start(dir, lock)
+        Self::start(dir, kind, lock)
     }
 
     /// The subdirectory `sub` (e.g. `particles`, `report`), created when missing: a real
@@ -192,8 +270,14 @@ impl RunDir {
         }
     }
 
-    /// The directory of an earlier run, to continue it (`--resume`): locked, with its manifest.
+    /// The directory of an earlier run, to continue it (`--resume`) or add its report:
+    /// locked, with its manifest, which must be a run's.
     pub fn open(dir: &Path) -> Result<RunDir, RunError> {
+        Self::open_kind(dir, Kind::Run)
+    }
+
+    /// The directory of an earlier output of `kind`: locked, with its manifest.
+    fn open_kind(dir: &Path, kind: Kind) -> Result<RunDir, RunError> {
         if !dir.is_dir() {
             return Err(RunError::BadInput(format!(
                 "{} is not a directory (is this a run directory with a checkpoint?)",
@@ -209,6 +293,7 @@ impl RunDir {
         let lock = lock(dir)?;
         let manifest =
             read_manifest(dir)?.ok_or_else(|| RunError::BadInput(format!("{}: manifest removed", dir.display())))?;
+        check_kind(dir, &manifest, kind)?;
         // The temporary files of its own files (a killed write's leftovers, or links planted
         // under their names): removed as entries, never followed, before anything is written.
         for f in manifest.files.iter().map(String::as_str).chain([MANIFEST]) {
@@ -219,23 +304,24 @@ impl RunDir {
 
     /// A directory that another record already proves to be sloshsph's (a sweep directory, by
     /// its sweep.json): opened with its manifest, or given a new, empty one; nothing is deleted.
-    pub fn open_or_start(dir: &Path) -> Result<RunDir, RunError> {
+    pub fn open_or_start(dir: &Path, kind: Kind) -> Result<RunDir, RunError> {
         if read_manifest(dir)?.is_some() {
-            return Self::open(dir);
+            return Self::open_kind(dir, kind);
         }
         let lock = lock(dir)?;
         if read_manifest(dir)?.is_some() {
             drop(lock);
-            return Self::open(dir);
+            return Self::open_kind(dir, kind);
         }
-        Self::start(dir, lock)
+        Self::start(dir, kind, lock)
     }
 
-    /// A new run in `dir`, holding its `lock`: a fresh run id, an empty manifest, saved.
-    fn start(dir: &Path, lock: File) -> Result<RunDir, RunError> {
+    /// A new output of `kind` in `dir`, holding its `lock`: a fresh run id, an empty manifest,
+    /// saved.
+    fn start(dir: &Path, kind: Kind, lock: File) -> Result<RunDir, RunError> {
         let rd = RunDir {
             path: dir.to_path_buf(),
-            manifest: Manifest { run_id: new_run_id(), files: BTreeSet::new() },
+            manifest: Manifest { run_id: new_run_id(), kind: Some(kind), files: BTreeSet::new() },
             _lock: lock,
         };
         rd.save()?;

@@ -19,10 +19,12 @@ impl fmt::Display for CaseError {
             Some(l) => write!(f, "{}:{}: ", self.file, l)?,
             None => write!(f, "{}: ", self.file)?,
         }
+        // The parser's messages quote the value they refuse, whatever its length.
+        let message = crate::numbers::excerpt_quoted(&self.message);
         if self.field.is_empty() {
-            write!(f, "{}", self.message)
+            write!(f, "{message}")
         } else {
-            write!(f, "field `{}`: {}", self.field, self.message)
+            write!(f, "field `{}`: {message}", crate::numbers::excerpt(&self.field))
         }
     }
 }

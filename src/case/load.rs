@@ -72,7 +72,7 @@ impl Case {
             let mut case = case;
             for o in overrides {
                 let set_err = |field: String, message: String| CaseError {
-                    file: format!("--set {o}"),
+                    file: format!("--set {}", crate::numbers::excerpt(o)),
                     line: None,
                     field,
                     message,

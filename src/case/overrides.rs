@@ -21,6 +21,17 @@ pub(crate) fn apply_override(table: &mut toml::Table, spec: &str) -> Result<(), 
     }
     let parsed: toml::Value = match toml::from_str::<toml::Table>(&format!("v = {value}")) {
         Ok(mut t) => t.remove("v").expect("the key just written"),
+        // Digits TOML cannot hold are a number too large, not a string.
+        Err(_) if is_integer(value) => {
+            return Err((
+                key.to_string(),
+                format!(
+                    "{} is too large for an integer (at most 9223372036854775807); a field that takes a real number may be given as one, e.g. {}",
+                    crate::numbers::excerpt(value),
+                    value.parse::<f64>().map_or("1e19".into(), crate::numbers::short)
+                ),
+            ));
+        }
         Err(_) => toml::Value::String(value.to_string()),
     };
     let parts: Vec<&str> = key.split('.').collect();
@@ -33,4 +44,12 @@ pub(crate) fn apply_override(table: &mut toml::Table, spec: &str) -> Result<(), 
     }
     cur.insert(parts[parts.len() - 1].to_string(), parsed);
     Ok(())
+}
+
+/// Whether `v` is written as an integer: an optional sign, then digits (underscores between).
+fn is_integer(v: &str) -> bool {
+    let digits = v.strip_prefix(['+', '-']).unwrap_or(v);
+    !digits.is_empty()
+        && digits.starts_with(|c: char| c.is_ascii_digit())
+        && digits.chars().all(|c| c.is_ascii_digit() || c == '_')
 }

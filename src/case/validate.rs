@@ -1,7 +1,7 @@
 //! Validation: the semantic checks of a case, each naming the field and what is allowed, and the
 //! caps that keep a small file from asking for a huge run.
 
-use crate::numbers::short;
+use crate::numbers::{count, short};
 use crate::resolved::{acoustic_speed, dt};
 use crate::schema::*;
 
@@ -32,7 +32,10 @@ impl Case {
         pos("fluid.depth", self.fluid.depth, "the fill depth (m)")?;
         pos("fluid.density", self.fluid.density, "the reference density (kg/m³)")?;
         if !(self.fluid.viscosity.is_finite() && self.fluid.viscosity >= 0.0) {
-            return err("fluid.viscosity", format!("{} is not allowed: must be ≥ 0 (Pa·s)", self.fluid.viscosity));
+            return err(
+                "fluid.viscosity",
+                format!("{} is not allowed: must be ≥ 0 (Pa·s)", short(self.fluid.viscosity)),
+            );
         }
         pos("particles.spacing", self.particles.spacing, "the particle spacing (m)")?;
         if self.fluid.depth > self.tank.height {
@@ -40,7 +43,8 @@ impl Case {
                 "fluid.depth",
                 format!(
                     "{} m is deeper than the tank ({} m): the fill must be ≤ tank.height",
-                    self.fluid.depth, self.tank.height
+                    short(self.fluid.depth),
+                    short(self.tank.height)
                 ),
             );
         }
@@ -53,7 +57,10 @@ impl Case {
                 return err(
                     f,
                     format!(
-                        "{v} m is not a whole number of particle spacings ({dx} m gives {n:.4}): choose a spacing that divides it"
+                        "{} m is not a whole number of particle spacings ({} m gives {}): choose a spacing that divides it",
+                        short(v),
+                        short(dx),
+                        short(n)
                     ),
                 );
             }
@@ -72,7 +79,7 @@ impl Case {
             pos("tank.depth_z", d, "the inner extent along z (m)")?;
             let n = d / self.particles.spacing;
             if (n - n.round()).abs() > 1e-6 * n.max(1.0) || n.round() < 1.0 {
-                return err("tank.depth_z", format!("{d} m is not a whole number of particle spacings"));
+                return err("tank.depth_z", format!("{} m is not a whole number of particle spacings", short(d)));
             }
         } else if self.tank.depth_z.is_some() {
             return err("tank.depth_z", format!("applies to shape = \"box\" only (this tank is a {})", shape.name()));
@@ -130,8 +137,11 @@ impl Case {
                 return err(
                     &f,
                     format!(
-                        "x = {:?}, y = {:?} must be increasing pairs inside the tank (0…{}, 0…{})",
-                        b.x, b.y, self.tank.width, self.tank.height
+                        "x = {}, y = {} must be increasing pairs inside the tank (0…{}, 0…{})",
+                        pair(b.x),
+                        pair(b.y),
+                        short(self.tank.width),
+                        short(self.tank.height)
                     ),
                 );
             }
@@ -139,8 +149,10 @@ impl Case {
                 return err(
                     &f,
                     format!(
-                        "x = {:?}, y = {:?}: the edges must lie on the particle lattice (multiples of {dx} m)",
-                        b.x, b.y
+                        "x = {}, y = {}: the edges must lie on the particle lattice (multiples of {} m)",
+                        pair(b.x),
+                        pair(b.y),
+                        short(dx)
                     ),
                 );
             }
@@ -170,7 +182,11 @@ impl Case {
             if !(b.thickness.is_finite() && b.thickness >= dx * (1.0 - 1e-9) && on_lattice(b.thickness)) {
                 return err(
                     &f,
-                    format!("thickness {} m must be a whole number (≥ 1) of spacings ({dx} m)", b.thickness),
+                    format!(
+                        "thickness {} m must be a whole number (≥ 1) of spacings ({} m)",
+                        short(b.thickness),
+                        short(dx)
+                    ),
                 );
             }
             if !(b.length.is_finite() && b.length > 0.0 && b.length < span.1 && on_lattice(b.length)) {
@@ -178,7 +194,8 @@ impl Case {
                     &f,
                     format!(
                         "length {} m must be a whole number of spacings, shorter than the tank across it ({} m)",
-                        b.length, span.1
+                        short(b.length),
+                        short(span.1)
                     ),
                 );
             }
@@ -187,8 +204,11 @@ impl Case {
                 return err(
                     &f,
                     format!(
-                        "position {} m: the plate ({a0} … {a1} m) must lie inside the tank with its faces on the lattice (multiples of {dx} m)",
-                        b.position
+                        "position {} m: the plate ({} … {} m) must lie inside the tank with its faces on the lattice (multiples of {} m)",
+                        short(b.position),
+                        short(a0),
+                        short(a1),
+                        short(dx)
                     ),
                 );
             }
@@ -206,7 +226,12 @@ impl Case {
             return err(
                 "particles.spacing",
                 format!(
-                    "{dx} m gives {cells:.0} lattice sites in the tank, more than the limit {MAX_LATTICE_CELLS:.0}"
+                    "{} m gives {} lattice sites in the tank of {} × {} m, more than the limit {}",
+                    short(dx),
+                    count(cells),
+                    short(self.tank.width),
+                    short(self.tank.height),
+                    count(MAX_LATTICE_CELLS)
                 ),
             );
         }
@@ -217,7 +242,11 @@ impl Case {
         if sites > MAX_PARTICLES as f64 {
             return err(
                 "particles.spacing",
-                format!("{dx} m gives up to {sites:.0} fluid and wall particles, more than the limit {MAX_PARTICLES}"),
+                format!(
+                    "{} m gives up to {} fluid and wall particles, more than the limit {MAX_PARTICLES}",
+                    short(dx),
+                    count(sites)
+                ),
             );
         }
         Ok(())
@@ -231,7 +260,8 @@ impl Case {
             return err(
                 "scheme.h_over_dx",
                 format!(
-                    "{h_over_dx} is not allowed: h must be between 1 and 4 particle spacings (the paper's 2.6 dx support is 1.3)"
+                    "{} is not allowed: h must be between 1 and 4 particle spacings (the paper's 2.6 dx support is 1.3)",
+                    short(h_over_dx)
                 ),
             );
         }
@@ -250,14 +280,14 @@ impl Case {
             return err("tank.wall_layers", format!("{wall_layers} is not allowed: at most 8 layers"));
         }
         if !(s.alpha_pi().is_finite() && s.alpha_pi() >= 0.0) {
-            return err("scheme.alpha_pi", format!("{} is not allowed: must be ≥ 0", s.alpha_pi()));
+            return err("scheme.alpha_pi", format!("{} is not allowed: must be ≥ 0", short(s.alpha_pi())));
         }
         if !(s.beta_pi.is_finite() && s.beta_pi >= 0.0) {
-            return err("scheme.beta_pi", format!("{} is not allowed: must be ≥ 0", s.beta_pi));
+            return err("scheme.beta_pi", format!("{} is not allowed: must be ≥ 0", short(s.beta_pi)));
         }
         let c = self.time.settling_damping;
         if !(c.is_finite() && c >= 0.0) {
-            return err("time.settling_damping", format!("{c} is not allowed: must be ≥ 0 (1/s)"));
+            return err("time.settling_damping", format!("{} is not allowed: must be ≥ 0 (1/s)", short(c)));
         }
         if c > 0.0 && s.kind == SchemeKind::Ono2007 {
             return err(
@@ -266,7 +296,7 @@ impl Case {
             );
         }
         if !(s.delta.is_finite() && (0.0..=1.0).contains(&s.delta)) {
-            return err("scheme.delta", format!("{} is not allowed: δ must be between 0 and 1", s.delta));
+            return err("scheme.delta", format!("{} is not allowed: δ must be between 0 and 1", short(s.delta)));
         }
         if let Some(c0) = s.sound_speed {
             pos("scheme.sound_speed", c0, "the speed of sound c₀ (m/s)")?;
@@ -274,11 +304,11 @@ impl Case {
         if !(s.wall_viscosity.is_finite() && (0.0..=1.0).contains(&s.wall_viscosity)) {
             return err(
                 "scheme.wall_viscosity",
-                format!("{} is not allowed: the wall factor of the viscosity lies in [0, 1]", s.wall_viscosity),
+                format!("{} is not allowed: the wall factor of the viscosity lies in [0, 1]", short(s.wall_viscosity)),
             );
         }
         if !(s.eta.is_finite() && s.eta >= 0.0) {
-            return err("scheme.eta", format!("{} is not allowed: must be ≥ 0", s.eta));
+            return err("scheme.eta", format!("{} is not allowed: must be ≥ 0", short(s.eta)));
         }
         pos("scheme.phi_factor", s.phi_factor, "φ/h")?;
         pos("scheme.b", s.b, "the EOS coefficient B (Pa)")?;
@@ -288,12 +318,15 @@ impl Case {
         if !(s.free_surface_beta.is_finite() && s.free_surface_beta > 0.0 && s.free_surface_beta <= 1.0) {
             return err(
                 "scheme.free_surface_beta",
-                format!("{} is not allowed: β must lie in (0, 1]", s.free_surface_beta),
+                format!("{} is not allowed: β must lie in (0, 1]", short(s.free_surface_beta)),
             );
         }
         let band = s.density_band;
         if !(band[0].is_finite() && band[1].is_finite() && band[0] >= 0.0 && band[0] < 1.0 && band[1] > 1.0) {
-            return err("scheme.density_band", format!("{band:?} is not allowed: [min, max] with 0 ≤ min < 1 < max"));
+            return err(
+                "scheme.density_band",
+                format!("{} is not allowed: [min, max] with 0 ≤ min < 1 < max", pair(band)),
+            );
         }
         Ok(())
     }
@@ -309,8 +342,9 @@ impl Case {
             return err(
                 "output.timeseries_interval",
                 format!(
-                    "{} s is shorter than the time step dt = \"cfl\" allows ({limit:.4e} s): the step would shrink to the interval; give an interval of at least that",
-                    short(interval)
+                    "{} s is shorter than the time step dt = \"cfl\" allows ({} s): the step would shrink to the interval; give an interval of at least that",
+                    short(interval),
+                    short(limit)
                 ),
             );
         }
@@ -318,32 +352,45 @@ impl Case {
             TimeStep::Fixed(dt) => pos("time.dt", dt, "the time step (s)")?,
             TimeStep::Rule(TimeStepRule::Cfl) => {
                 if !(t.cfl.is_finite() && t.cfl > 0.0 && t.cfl <= 1.0) {
-                    return err("time.cfl", format!("{} is not allowed: the Courant number must lie in (0, 1]", t.cfl));
+                    return err(
+                        "time.cfl",
+                        format!("{} is not allowed: the Courant number must lie in (0, 1]", short(t.cfl)),
+                    );
                 }
             }
         }
         pos("time.end", t.end, "the end time (s)")?;
         if !(t.settling.is_finite() && t.settling >= 0.0) {
-            return err("time.settling", format!("{} is not allowed: must be ≥ 0 s", t.settling));
+            return err("time.settling", format!("{} is not allowed: must be ≥ 0 s", short(t.settling)));
         }
         if !(t.gravity_ramp.is_finite() && t.gravity_ramp >= 0.0 && t.gravity_ramp <= t.settling.max(0.0)) {
             return err(
                 "time.gravity_ramp",
                 format!(
                     "{} is not allowed: must be ≥ 0 s and end within the settling time ({} s)",
-                    t.gravity_ramp, t.settling
+                    short(t.gravity_ramp),
+                    short(t.settling)
                 ),
             );
         }
         let dt = dt(self);
         let steps = (t.end / dt).round();
         if steps < 1.0 {
-            return err("time.end", format!("{} s at dt = {dt} s is 0 steps: the run would compute nothing", t.end));
+            return err(
+                "time.end",
+                format!("{} s at dt = {} s is 0 steps: the run would compute nothing", short(t.end), short(dt)),
+            );
         }
         if steps > MAX_STEPS {
             return err(
                 "time.end",
-                format!("{} s at dt = {dt} s is {steps:.0} steps, more than the limit {MAX_STEPS:.0}", t.end),
+                format!(
+                    "{} s at dt = {} s is {} steps, more than the limit {}",
+                    short(t.end),
+                    short(dt),
+                    count(steps),
+                    count(MAX_STEPS)
+                ),
             );
         }
         Ok(())
@@ -363,7 +410,10 @@ impl Case {
         // Checked for every kind: a start of NaN, ∞ or before t = 0 is never meant.
         let start = e.start.unwrap_or(t.settling);
         if !(start.is_finite() && start >= 0.0) {
-            return err(&format!("{prefix}.start"), format!("{start} is not allowed: must be a finite time ≥ 0 s"));
+            return err(
+                &format!("{prefix}.start"),
+                format!("{} is not allowed: must be a finite time ≥ 0 s", short(start)),
+            );
         }
         match e.kind {
             // Amplitude and frequency may stay in the file: `--set excitation.kind=none` then
@@ -377,7 +427,10 @@ impl Case {
                     .omega
                     .ok_or((format!("{prefix}.omega"), "is required for kind = \"sinusoid\" (rad/s)".to_string()))?;
                 if !a.is_finite() {
-                    return err(&format!("{prefix}.amplitude"), format!("{a} is not allowed: must be finite (m)"));
+                    return err(
+                        &format!("{prefix}.amplitude"),
+                        format!("{} is not allowed: must be finite (m)", short(a)),
+                    );
                 }
                 pos(&format!("{prefix}.omega"), w, "the angular frequency (rad/s)")?;
                 if let Some(d) = e.duration {
@@ -397,7 +450,7 @@ impl Case {
                 if let Some(s) = e.scale
                     && !s.is_finite()
                 {
-                    return err(&format!("{prefix}.scale"), format!("{s} is not allowed: must be finite"));
+                    return err(&format!("{prefix}.scale"), format!("{} is not allowed: must be finite", short(s)));
                 }
                 if e.format != Some(RecordFileFormat::Csv) && (e.column.is_some() || e.units.is_some()) {
                     return err(
@@ -422,25 +475,25 @@ impl Case {
         if o.timeseries_interval < dt * (1.0 - 1e-9) {
             return err(
                 "output.timeseries_interval",
-                format!("{} s is shorter than one time step ({dt} s)", o.timeseries_interval),
+                format!("{} s is shorter than one time step ({} s)", short(o.timeseries_interval), short(dt)),
             );
         }
         if !(o.snapshot_interval.is_finite() && o.snapshot_interval >= 0.0) {
             return err(
                 "output.snapshot_interval",
-                format!("{} is not allowed: must be ≥ 0 s (0: no snapshots)", o.snapshot_interval),
+                format!("{} is not allowed: must be ≥ 0 s (0: no snapshots)", short(o.snapshot_interval)),
             );
         }
         if o.snapshot_interval > 0.0 && o.snapshot_interval < dt * (1.0 - 1e-9) {
             return err(
                 "output.snapshot_interval",
-                format!("{} s is shorter than one time step ({dt} s)", o.snapshot_interval),
+                format!("{} s is shorter than one time step ({} s)", short(o.snapshot_interval), short(dt)),
             );
         }
         if !(o.pressure_smoothing.is_finite() && (0.0..=1.0).contains(&o.pressure_smoothing)) {
             return err(
                 "output.pressure_smoothing",
-                format!("{} is not allowed: ε must lie in [0, 1]", o.pressure_smoothing),
+                format!("{} is not allowed: ε must lie in [0, 1]", short(o.pressure_smoothing)),
             );
         }
         if o.time_window > 10_000 {
@@ -449,13 +502,13 @@ impl Case {
         if let Some(x) = o.gauges.iter().find(|x| !(x.is_finite() && **x > 0.0 && **x < self.tank.width)) {
             return err(
                 "output.gauges",
-                format!("{x} is not allowed: a gauge lies inside the tank, 0 < x < tank.width"),
+                format!("{} is not allowed: a gauge lies inside the tank, 0 < x < tank.width", short(*x)),
             );
         }
         if let Some(g) = o.gauge_points.iter().find(|g| !self.inside_plan(g[0], g[1])) {
             return err(
                 "output.gauge_points",
-                format!("{g:?} is not allowed: a gauge lies inside the 3-D tank's plan (x, z)"),
+                format!("{} is not allowed: a gauge lies inside the 3-D tank's plan (x, z)", pair(*g)),
             );
         }
         if o.gauges.len() + o.gauge_points.len() > 64 {
@@ -493,6 +546,9 @@ impl Case {
             ("scheme.b", acoustic_speed(self) * acoustic_speed(self)),
             ("time.dt", dt(self)),
             ("excitation.amplitude", self.excitation.amplitude.unwrap_or(0.0)),
+            // The frequency on its own first: an overflowing ω is ω's fault, not the amplitude's.
+            ("excitation.omega", self.excitation.omega.unwrap_or(0.0)),
+            ("excitation.omega", self.excitation.omega.unwrap_or(0.0).powi(2)),
             (
                 "excitation.amplitude",
                 self.excitation.amplitude.unwrap_or(0.0) * self.excitation.omega.unwrap_or(0.0).powi(2),
@@ -509,11 +565,11 @@ impl Case {
                 return Err((
                     field.to_string(),
                     format!(
-                        "{} (or a quantity derived from it, {}) is not allowed: the solver computes in single precision, where it would be 0 or ∞ (allowed magnitudes {:e} … {:e})",
+                        "{} (or a quantity derived from it, {}) is not allowed: the solver computes in single precision, where it would be 0 or ∞ (allowed magnitudes {} … {})",
                         self.value_of(field),
                         short(v),
-                        f32::MIN_POSITIVE,
-                        f32::MAX
+                        short(f32::MIN_POSITIVE as f64),
+                        short(f32::MAX as f64)
                     ),
                 ));
             }
@@ -539,6 +595,7 @@ impl Case {
             "scheme.free_surface_beta" => short(self.scheme.free_surface_beta),
             "time.dt" => short(dt(self)),
             "excitation.amplitude" => self.excitation.amplitude.map_or("none".into(), short),
+            "excitation.omega" => self.excitation.omega.map_or("none".into(), short),
             "excitation.scale" => self.excitation.scale.map_or("none".into(), short),
             _ => String::new(),
         }
@@ -567,6 +624,11 @@ fn pos(f: &str, v: f64, what: &str) -> Result<(), (String, String)> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
-        Err((f.to_string(), format!("{v} is not allowed: {what} must be a positive finite number")))
+        Err((f.to_string(), format!("{} is not allowed: {what} must be a positive finite number", short(v))))
     }
+}
+
+/// A pair of values, as a message gives them: `[0.1, 0.5]`.
+fn pair(v: [f64; 2]) -> String {
+    format!("[{}, {}]", short(v[0]), short(v[1]))
 }

@@ -2,6 +2,7 @@
 
 use crate::lines::line_of_key;
 use crate::load::LoadedCase;
+use crate::numbers::short;
 use crate::schema::{Case, ExcitationKind, TimeStep};
 
 impl Case {
@@ -29,11 +30,12 @@ impl Case {
                 (
                     format!("tank.baffles[{k}].thickness"),
                     format!(
-                        "{} m: the fluid on the baffle's two sides lies {:.3} m apart, within the kernel's support 2h = {support:.3} m, so the two sides interact through it; make it at least {:.3} m thick or lower scheme.h_over_dx to {:.2}",
-                        b.thickness,
-                        b.thickness + dx,
-                        support - dx,
-                        0.5 * (b.thickness + dx) / dx
+                        "{} m: the fluid on the baffle's two sides lies {} m apart, within the kernel's support 2h = {} m, so the two sides interact through it; make it at least {} m thick or lower scheme.h_over_dx to {}",
+                        short(b.thickness),
+                        short(b.thickness + dx),
+                        short(support),
+                        short(support - dx),
+                        short(0.5 * (b.thickness + dx) / dx)
                     ),
                 )
             })
@@ -57,11 +59,11 @@ impl Case {
                 "the excitation starts at {} s, not before time.end = {} s: this run is settling only, \
                  with no shaking. For a short run with shaking shorten {} (e.g. --set {}={}); to settle \
                  only, say so with --set excitation.kind=none",
-                crate::numbers::short(start.1),
-                crate::numbers::short(t.end),
+                short(start.1),
+                short(t.end),
                 start.0,
                 start.0,
-                crate::numbers::short(t.end / 2.0)
+                short(t.end / 2.0)
             ),
         ))
     }
@@ -85,13 +87,14 @@ impl LoadedCase {
         if matches!(c.time.dt, TimeStep::Fixed(_)) && written("time.cfl") {
             w.push(format!(
                 "{}: time.cfl = {} has no effect: time.dt is a fixed {} s (time.cfl applies to dt = \"cfl\")",
-                self.file, c.time.cfl, r.dt
+                self.file,
+                short(c.time.cfl),
+                short(r.dt)
             ));
         }
         let dt = r.dt;
         let end = c.time.end;
         let mut rounded = |field: &str, interval: f64, steps: u64| {
-            use crate::numbers::short;
             // Longer than the run: nothing is rounded that the run would show (and its step
             // count may be beyond any run's).
             if interval > end {
@@ -101,9 +104,10 @@ impl LoadedCase {
             // Half a per cent is below what a plot or a table shows: only a larger change is said.
             if (actual - interval).abs() > 5e-3 * interval.abs().max(dt) {
                 w.push(format!(
-                    "{}: {field} = {} s is not a whole number of steps of {dt:e} s: it is rounded to {steps} steps = {} s",
+                    "{}: {field} = {} s is not a whole number of steps of {} s: it is rounded to {steps} steps = {} s",
                     self.file,
                     short(interval),
+                    short(dt),
                     short(actual)
                 ));
             }

@@ -1,6 +1,7 @@
 //! Why a step stops a run: the fault a pass detected (both engines name the same particle), and
 //! the message the run gives for it.
 
+use sloshsph_case::numbers::short;
 use std::fmt;
 
 /// Why a step stopped the run.
@@ -36,36 +37,58 @@ pub struct StepError {
     pub detail: Option<String>,
 }
 
-impl fmt::Display for StepError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+impl StepError {
+    /// The message with the remedies that fit `case`: a smaller step of the kind it uses, the
+    /// clamp only for the paper's scheme without it, more artificial viscosity otherwise.
+    pub fn describe(&self, case: &sloshsph_case::Case) -> String {
+        use sloshsph_case::{NegativePressure, SchemeKind, TimeStep};
+        let dt = match case.time.dt {
+            TimeStep::Fixed(_) => "a smaller time step (e.g. time.dt = \"cfl\" with time.cfl = 0.25)".to_string(),
+            TimeStep::Rule(_) => format!("a smaller time.cfl (e.g. {})", short(0.5 * case.time.cfl)),
+        };
+        let scheme =
+            if case.scheme.kind == SchemeKind::Ono2007 && case.scheme.negative_pressure == NegativePressure::Keep {
+                "scheme.negative_pressure = \"clamp\"".to_string()
+            } else {
+                format!("more artificial viscosity (scheme.alpha_pi above its {})", short(case.scheme.alpha_pi()))
+            };
+        self.message(&format!("{dt} or {scheme}"))
+    }
+
+    /// The message, with `remedy` as what to try.
+    fn message(&self, remedy: &str) -> String {
+        let t = short(self.t);
         if self.fault == Fault::Device {
-            return write!(
-                f,
-                "step {} (t = {:.4} s): the GPU device failed or was lost ({}). The run stopped with what it had recorded; \
+            return format!(
+                "step {} (t = {t} s): the GPU device failed or was lost ({}). The run stopped with what it had recorded; \
                  rerun with --backend cpu, or continue from the last checkpoint with --resume",
                 self.step,
-                self.t,
                 self.detail.as_deref().unwrap_or("no detail")
             );
         }
         let what = match self.fault {
             Fault::Device => unreachable!("handled above"),
             Fault::OutsideGrid { x, y, .. } if x.is_finite() && y.is_finite() => {
-                format!("left the computational domain at ({x:.4}, {y:.4}) m")
+                format!("left the computational domain at ({}, {}) m", short(x as f64), short(y as f64))
             }
             Fault::OutsideGrid { .. } => "left the computational domain or has a non-finite position".to_string(),
-            Fault::Density { ratio, .. } => format!("has ρ/ρ0 = {ratio:.4}, outside scheme.density_band"),
+            Fault::Density { ratio, .. } => format!("has ρ/ρ0 = {}, outside scheme.density_band", short(ratio as f64)),
             Fault::NonFinite { .. } => "has a non-finite acceleration".to_string(),
         };
-        write!(
-            f,
-            "step {} (t = {:.4} s): particle {} {what}: the solution blew up. The acoustic CFL number c0·dt/h is {:.3}; \
-             try a smaller time step (e.g. time.dt = \"cfl\" with time.cfl = 0.25) or scheme.negative_pressure = \"clamp\"",
+        format!(
+            "step {} (t = {t} s): particle {} {what}: the solution blew up. The acoustic CFL number c0·dt/h is {}; try {remedy}",
             self.step,
-            self.t,
             self.fault.id(),
-            self.acoustic_cfl
+            sloshsph_case::numbers::derived(self.acoustic_cfl)
         )
+    }
+}
+
+impl fmt::Display for StepError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message(
+            "a smaller time step (e.g. time.dt = \"cfl\" with time.cfl = 0.25) or, for the paper's scheme, scheme.negative_pressure = \"clamp\"",
+        ))
     }
 }
 

@@ -117,30 +117,40 @@ pub struct Restore<'a> {
     pub step: u64,
 }
 
-/// The steps whose probes a run reads: the output steps (multiples of `every`) and the `half`
-/// steps on each side of them that their time windows average. The CPU backend computes the
-/// probes of these steps only (the probes are about a tenth of a small tank's step); the other
-/// steps' probes are left empty. The GPU computes every step's (one dispatch list per batch).
+/// The steps whose probes a run reads: the output steps (multiples of `every`, and the run's
+/// last step `end`, whose state at time.end is its last row) and the `half` steps on each side
+/// of them that their time windows average. The CPU backend computes the probes of these steps
+/// only (the probes are about a tenth of a small tank's step); the other steps' probes are left
+/// empty. The GPU computes every step's (one dispatch list per batch).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ProbeSteps {
     pub every: u64,
     pub half: u64,
+    pub end: Option<u64>,
 }
 
 impl ProbeSteps {
     /// Every step (tests and diagnostics read them all).
-    pub const ALL: ProbeSteps = ProbeSteps { every: 1, half: 0 };
+    pub const ALL: ProbeSteps = ProbeSteps { every: 1, half: 0, end: None };
 
-    /// The steps a run of `case` reads: every `output.timeseries_interval`, ± `output.time_window`.
+    /// The steps a run of `case` reads: every `output.timeseries_interval` and its last step,
+    /// ± `output.time_window`.
     pub fn of_run(case: &Case) -> Self {
-        ProbeSteps { every: sloshsph_case::Resolved::of(case).output_every, half: case.output.time_window as u64 }
+        let r = sloshsph_case::Resolved::of(case);
+        ProbeSteps { every: r.output_every, half: case.output.time_window as u64, end: Some(r.steps) }
     }
 
     /// Whether step `step`'s probes are read.
     pub fn wants(&self, step: u64) -> bool {
         let every = self.every.max(1);
         let r = step % every;
-        r <= self.half || every - r <= self.half
+        let near_end = self.end.is_some_and(|end| step <= end && step + self.half >= end);
+        r <= self.half || every - r <= self.half || near_end
+    }
+
+    /// Whether step `step` has an output row: a multiple of `every`, or the last step.
+    pub fn is_output(&self, step: u64) -> bool {
+        step.is_multiple_of(self.every.max(1)) || self.end == Some(step)
     }
 }
 

@@ -41,21 +41,21 @@ fn short_run_writes_every_output() {
         assert!(ts.iter().any(|c| c == col), "timeseries.csv lacks {col}: {ts:?}");
     }
     let rows = std::fs::read_to_string(out.join("timeseries.csv")).unwrap().lines().count() - 1;
-    assert_eq!(rows, 30, "one row per 0.01 s over 0.3 s");
+    assert_eq!(rows, 31, "one row per 0.01 s from t = 0 to time.end = 0.3 s, both included");
     let wp = header(&out.join("wall_pressure.csv"));
     assert_eq!(wp, ["step", "t", "wall", "y", "p", "p_housner"]);
     let wp_rows = std::fs::read_to_string(out.join("wall_pressure.csv")).unwrap().lines().count() - 1;
-    assert_eq!(wp_rows, 30 * 100, "50 inner-layer particles per side wall");
+    assert_eq!(wp_rows, 31 * 100, "50 inner-layer particles per side wall");
     let snaps: Vec<String> = std::fs::read_dir(out.join("particles"))
         .unwrap()
         .map(|e| e.unwrap().file_name().into_string().unwrap())
         .collect();
-    // Every 0.1 s (steps 0, 100, 200) and the last step, 299 (t = 0.299 s): the final state.
+    // Every 0.1 s (steps 0, 100, 200) and the state at time.end (step 300, t = 0.3 s).
     assert_eq!(snaps.iter().filter(|s| s.ends_with(".csv")).count(), 4, "{snaps:?}");
     assert_eq!(snaps.iter().filter(|s| s.ends_with(".vtu")).count(), 8, "{snaps:?}");
     assert!(out.join("particles/000100.csv").exists());
-    assert!(out.join("particles/000299.csv").exists(), "no snapshot at the last step: {snaps:?}");
-    assert!(std::fs::read_to_string(out.join("fluid.pvd")).unwrap().contains("particles/fluid_000299.vtu"));
+    assert!(out.join("particles/000300.csv").exists(), "no snapshot at time.end: {snaps:?}");
+    assert!(std::fs::read_to_string(out.join("fluid.pvd")).unwrap().contains("particles/fluid_000300.vtu"));
     let snap = std::fs::read_to_string(out.join("particles/000000.csv")).unwrap();
     assert_eq!(snap.lines().next().unwrap(), "id,x,y,vx,vy,rho,p,kind");
     assert_eq!(snap.lines().count() - 1, 1250 + 636);

@@ -201,10 +201,10 @@ fn check_is_quiet_on_the_shipped_cases_and_says_why_when_at_risk() {
         let all = format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
         assert!(!all.contains("warning") && !all.contains("note:"), "{case}: {all}");
     }
-    // The paper's dt is 4.10× the acoustic limit: said why that is accepted.
+    // The paper's dt is 4.097× the acoustic limit: said why that is accepted.
     let o = sloshsph().args(["check", "cases/ono2007-sloshing.toml"]).output().unwrap();
     let out = String::from_utf8_lossy(&o.stdout);
-    assert!(out.contains("4.10× acoustic") && out.contains("Courant number of 0.25"), "{out}");
+    assert!(out.contains("4.097× acoustic") && out.contains("Courant number of 0.25"), "{out}");
     assert!(out.contains("c0·dt/h = 1.024, within 1.03") && out.contains("docs/scheme.md"), "{out}");
     // The literal scheme blows up: said, with the value spelled as in a case file.
     let o = sloshsph()
@@ -218,7 +218,7 @@ fn check_is_quiet_on_the_shipped_cases_and_says_why_when_at_risk() {
     // with the fix.
     let o = sloshsph().args(["check", "cases/baffled-tank.toml", "--set", "scheme.h_over_dx=2.0"]).output().unwrap();
     let all = format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
-    assert!(all.contains("tank.baffles[0].thickness") && all.contains("0.060 m thick"), "{all}");
+    assert!(all.contains("tank.baffles[0].thickness") && all.contains("0.06 m thick"), "{all}");
     // Twice the paper's step is beyond what the clamped scheme was shown stable at.
     let o = sloshsph().args(["check", "cases/ono2007-sloshing.toml", "--set", "time.dt=2.0e-3"]).output().unwrap();
     let out = String::from_utf8_lossy(&o.stdout);

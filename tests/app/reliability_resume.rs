@@ -106,7 +106,7 @@ fn resume_from_another_directory_finds_the_same_record() {
     // The other file (a constant 5 m/s², a_x = −5) was not read.
     let ts = fs::read_to_string(o.join("timeseries.csv")).unwrap();
     let a_x: Vec<f64> = ts.lines().skip(1).map(|l| l.split(',').nth(2).unwrap().parse().unwrap()).collect();
-    assert_eq!(a_x.len(), 300);
+    assert_eq!(a_x.len(), 301);
     assert!(a_x.iter().all(|a| a.abs() <= 1.0), "the resumed run read another record");
     // The record changed since the checkpoint: refused.
     fs::write(work.join("rec.csv"), rec.replace("0.3", "0.4")).unwrap();

@@ -84,19 +84,19 @@ fn a_short_run_s_report_names_what_it_left_out_and_why() {
     let o = run_paper(&settling, &["time.end=0.5"]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        err.contains("no design quantities: the run's output ends at t = 0.49 s, before the shaking starts at t = 2 s")
-            && err.contains("time.end ≥ 2.01 s gives them"),
+        err.contains("no design quantities: the run's output ends at t = 0.5 s, before the shaking starts at t = 2 s")
+            && err.contains("time.end ≥ 2 s gives them"),
         "{err}"
     );
     let (stdout, md) = report_of(&settling);
-    let why = "Figs. 5–8 and the per-period tables: the run ends at t = 0.50 s, before the shaking starts at t = 2 s; \
-               a run with time.end ≥ 3.2 s (one forcing period of shaking, T = 1.183 s) makes Figs. 5 and 8 and the tables";
+    let why = "Figs. 5–8 and the per-period tables: its output ends at t = 0.5 s, before the shaking starts at t = 2 s; \
+               a run with time.end ≥ 3.19 s (one forcing period of shaking, T = 1.183 s) makes Figs. 5 and 8 and the tables";
     assert!(stdout.contains(&format!("left out: {why}")), "{stdout}");
     let listed = md.split("## Left out of this report").nth(1).expect("a Left out section");
     assert!(listed.trim_start().starts_with(&format!("- {why}")), "{md}");
     assert!(
         md.contains(
-            "| hydrostatic snapshot t (s) | 0.499 (the last snapshot: the run ends before the settling does) |"
+            "| hydrostatic snapshot t (s) | 0.500 (the last snapshot: the run ends before the settling does) |"
         ),
         "{md}"
     );
@@ -115,10 +115,10 @@ fn a_short_run_s_report_names_what_it_left_out_and_why() {
     for f in ["fig5_wave_height.png", "fig8_wall_load_left.png", "fig8_wall_load_right.png"] {
         assert!(shaken.join("report").join(f).is_file(), "{f}");
     }
-    assert!(md.contains("No per-period tables: the run ends at t = 1.00 s, 0.80 s into the shaking, before one forcing period (T = 1.183 s from t = 0.2 s) is complete; a run with time.end ≥ 1.4 s gives them"), "{md}");
+    assert!(md.contains("No per-period tables: the run ends at t = 1 s, 0.80 s into the shaking, before one forcing period (T = 1.183 s from t = 0.2 s) is complete; a run with time.end ≥ 1.39 s gives them"), "{md}");
     for left in [
-        "Figs. 6 and 7 at 3 s of shaking: the run ends at t = 1.00 s",
-        "time.end ≥ 3.21 s draws them",
+        "Figs. 6 and 7 at 3 s of shaking: the run ends at t = 1 s",
+        "time.end ≥ 3.2 s draws them",
         "Figs. 6 and 7 at 7 s",
     ] {
         assert!(stdout.contains(left) && md.contains(left), "{left}: {stdout}");
@@ -289,7 +289,7 @@ fn compare_overlays_both_schemes_against_linear_theory() {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let why = "no complete forcing period (T = 1.183 s from t = 0.5 s): its last output row is at t = 0.99 s; a run with time.end ≥ 1.7 s has one";
+    let why = "no complete forcing period (T = 1.183 s from t = 0.5 s): its last output row is at t = 1 s; a run with time.end ≥ 1.69 s has one";
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(stdout.contains("left out: ono2007-sloshing (ono2007)") && stdout.contains(why), "{stdout}");
     for f in ["compare_wave_height.png", "compare_wall_load.png", "compare.md"] {
@@ -334,10 +334,10 @@ fn a_short_3d_report_says_what_it_cannot_measure() {
         .unwrap();
     assert!(st.success());
     let (stdout, md) = report_of(&run);
-    let unmeasured = "not measured: no output row in the last 0.2 s of the settling (t = 1.8 … 2 s), the run ends at t = 0.50 s; a run with time.end ≥ 2 s measures it";
+    let unmeasured = "not measured: no output row in the last 0.2 s of the settling (t = 1.8 … 2 s), the run ends at t = 0.5 s; a run with time.end ≥ 2 s measures it";
     assert!(md.contains(&format!("| settled floor load / particle weight m g | {unmeasured} |")), "{md}");
     assert!(md.contains(&format!("| settled level at the wall gauges − fill | {unmeasured} |")), "{md}");
-    let left = "left out: the wave-height, base-shear and overturning-moment figures, the peaks table, the plan view of the free surface and the wall-pressure profile: the run ends at t = 0.50 s, before the shaking starts at t = 2 s";
+    let left = "left out: the wave-height, base-shear and overturning-moment figures, the peaks table, the plan view of the free surface and the wall-pressure profile: its output ends at t = 0.5 s, before the shaking starts at t = 2 s";
     assert!(stdout.contains(left), "{stdout}");
     for f in ["base_shear.png", "wave_height_3d.png", "overturning_moment.png", "free_surface.png"] {
         assert!(!run.join("report").join(f).exists(), "{f} drawn without data");

@@ -12,15 +12,15 @@ fn sloshsph() -> Command {
     Command::new(env!("CARGO_BIN_EXE_sloshsph"))
 }
 
-/// The files compared, the snapshot of the last step (2999, written whatever the interval) among
-/// them.
+/// The files compared, the snapshot of the state at time.end (step 3000, written whatever the
+/// interval) among them.
 const OUTPUTS: [&str; 8] = [
     "timeseries.csv",
     "wall_pressure.csv",
     "particles/002500.csv",
     "particles/fluid_002500.vtu",
-    "particles/002999.csv",
-    "particles/fluid_002999.vtu",
+    "particles/003000.csv",
+    "particles/fluid_003000.vtu",
     "fluid.pvd",
     "walls.pvd",
 ];
@@ -217,7 +217,7 @@ fn resume_from_a_periodic_checkpoint_on_the_gpu_is_bit_identical() {
         .status()
         .unwrap();
     assert!(st.success());
-    let files = ["timeseries.csv", "wall_pressure.csv", "particles/002500.csv", "particles/002599.csv", "fluid.pvd"];
+    let files = ["timeseries.csv", "wall_pressure.csv", "particles/002500.csv", "particles/002600.csv", "fluid.pvd"];
     // Checkpointing does not perturb the run…
     same_outputs(&a, &dir.path().join("c"), &files);
     // … and killing it after a checkpoint and resuming rewrites the rest identically.

@@ -147,7 +147,7 @@ fn wall_particle_forces_are_equal_and_opposite_to_the_walls_pull_on_the_fluid() 
 #[test]
 fn steps_whose_probes_nobody_reads_change_nothing_else() {
     let c = case(&["particles.spacing=0.05", "time.settling=0.01"]);
-    let read = sloshsph_facade::ProbeSteps { every: 9, half: 1 };
+    let read = sloshsph_facade::ProbeSteps { every: 9, half: 1, end: None };
     let sim = common::assert_unread_probes_change_nothing(|| Simulation::cpu(&c), 80, read);
     assert_walls_left_out!(sloshsph2d, sim);
 }

@@ -167,7 +167,7 @@ fn three_d_cases_refuse_what_they_do_not_support() {
 #[test]
 fn steps_whose_probes_nobody_reads_change_nothing_else() {
     let c = case(CYLINDER, &["particles.spacing=0.05", "time.settling=0.01"]);
-    let read = sloshsph_facade::ProbeSteps { every: 7, half: 0 };
+    let read = sloshsph_facade::ProbeSteps { every: 7, half: 0, end: None };
     let sim = common::assert_unread_probes_change_nothing(|| Simulation::cpu(&c), 40, read);
     assert_walls_left_out!(sloshsph3d, sim);
 }

@@ -29,7 +29,7 @@ pub mod tank3d;
 
 use crate::output::TimeseriesRow;
 use crate::plot::{self, ColourScale};
-use crate::run_files::{SnapKind, SnapRow, read_csv};
+use crate::run_files::{RunRecord, SnapKind, SnapRow};
 use crate::written::Written;
 use plotters::style::RGBColor;
 use sloshsph_case::{Case, ExcitationKind, Resolved};
@@ -163,15 +163,11 @@ fn pressure_scale<'a>(snaps: impl Iterator<Item = &'a [SnapRow]>) -> ColourScale
     ColourScale { lo, hi, quantity: "pressure p (Pa)" }
 }
 
-/// Writes the report of RUN_DIR into `stage`/report/ (`crate::staging`, published into
-/// RUN_DIR by the caller); returns the path of report.md there and what it left out.
-pub fn report(run_dir: &Path, stage: &Path) -> Result<Written, String> {
-    let summary = crate::run_files::read_json(&run_dir.join("summary.json"))?;
-    let case: Case = serde_json::from_value(summary["case"].clone()).map_err(|e| format!("summary.json: case: {e}"))?;
-    let rows: Vec<TimeseriesRow> = read_csv(&run_dir.join("timeseries.csv"))?;
-    if rows.is_empty() {
-        return Err(format!("{}/timeseries.csv has no rows", run_dir.display()));
-    }
+/// Writes the report of RUN_DIR, read and checked as `record` (`run_files::read_run`), into
+/// `stage`/report/ (`crate::staging`, published into RUN_DIR by the caller); returns the path of
+/// report.md there and what it left out.
+pub fn report(run_dir: &Path, record: RunRecord, stage: &Path) -> Result<Written, String> {
+    let RunRecord { summary, case, rows } = record;
     let out = stage.join("report");
     std::fs::create_dir(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let resolved = Resolved::of(&case);

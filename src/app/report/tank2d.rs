@@ -35,10 +35,10 @@ pub(super) fn section(r: &mut Report) -> Result<(), String> {
             r.leave_out(
                 &format!("Figs. 6 and 7 at {after} s of shaking"),
                 format!(
-                    "the run ends at t = {:.2} s, before {after} s of shaking (t = {} s); a run with time.end ≥ {} s draws them",
-                    r.t_end,
+                    "the run ends at t = {} s, before {after} s of shaking (t = {} s); a run with time.end ≥ {} s draws them",
+                    crate::numbers::short(r.t_end),
                     start + after,
-                    time_end_reaching(&r.case, start + after)
+                    time_end_reaching(start + after)
                 ),
             );
         } else if let Some(s) = r.snapshot_near(want)? {
@@ -118,11 +118,12 @@ fn sloshing(r: &mut Report, shaken: &[(f64, (u64, Vec<SnapRow>))], scale: Option
         r.leave_out(
             "Figs. 5–8 and the per-period tables",
             format!(
-                "the run ends at t = {:.2} s, before the shaking starts at t = {ts} s; a run with time.end ≥ {} s (one forcing period of shaking, T = {period:.3} s) makes Figs. 5 and 8 and the tables, time.end ≥ {} s and ≥ {} s Figs. 6 and 7 at 3 s and 7 s of shaking",
-                r.t_end,
-                time_end_reaching(&case, ts + period),
-                time_end_reaching(&case, ts + 3.0),
-                time_end_reaching(&case, ts + 7.0)
+                "its output ends at t = {} s, before the shaking starts at t = {} s; a run with time.end ≥ {} s (one forcing period of shaking, T = {period:.3} s) makes Figs. 5 and 8 and the tables, time.end ≥ {} s and ≥ {} s Figs. 6 and 7 at 3 s and 7 s of shaking",
+                crate::numbers::short(r.t_last()),
+                crate::numbers::short(ts),
+                time_end_reaching(ts + period),
+                time_end_reaching(ts + 3.0),
+                time_end_reaching(ts + 7.0)
             ),
         );
         return Ok(());
@@ -140,10 +141,10 @@ fn sloshing(r: &mut Report, shaken: &[(f64, (u64, Vec<SnapRow>))], scale: Option
     wall_loads(r, lin, caveat)?;
     if periods == 0 {
         let why = format!(
-            "the run ends at t = {:.2} s, {:.2} s into the shaking, before one forcing period (T = {period:.3} s from t = {ts} s) is complete; a run with time.end ≥ {} s gives them",
-            r.t_end,
+            "the run ends at t = {} s, {:.2} s into the shaking, before one forcing period (T = {period:.3} s from t = {ts} s) is complete; a run with time.end ≥ {} s gives them",
+            crate::numbers::short(r.t_end),
             r.t_end - ts,
-            time_end_reaching(&case, ts + period)
+            time_end_reaching(ts + period)
         );
         let _ = writeln!(r.md, "\nNo per-period tables: {why}.");
         r.leave_out("the per-period tables of the wall loads and the wave height", why);
@@ -209,8 +210,8 @@ fn free_sloshing(r: &mut Report, series: &RunSeries, ts: f64) {
     let from = ts + duration + 0.5 * t1;
     if r.t_last() < from + 3.0 * t1 {
         let why = format!(
-            "the run ends at t = {:.2} s, less than three periods of the first mode (T₁ = {t1:.4} s) after t = {from:.2} s (half a period after the shaking stops); a run with time.end ≥ {:.2} s gives it",
-            r.t_last(),
+            "the run ends at t = {} s, less than three periods of the first mode (T₁ = {t1:.4} s) after t = {from:.2} s (half a period after the shaking stops); a run with time.end ≥ {:.2} s gives it",
+            crate::numbers::short(r.t_last()),
             from + 3.0 * t1
         );
         r.leave_out("the free sloshing's period and damping ratio", why);

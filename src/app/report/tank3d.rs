@@ -112,9 +112,10 @@ pub(super) fn section(r: &mut Report) -> Result<(), String> {
         r.leave_out(
             shaken,
             format!(
-                "the run ends at t = {:.2} s, before the shaking starts at t = {start} s; a run with time.end ≥ {} s makes them (the peaks table needs a whole forcing period)",
-                r.t_end,
-                time_end_reaching(&r.case, start)
+                "its output ends at t = {} s, before the shaking starts at t = {} s; a run with time.end ≥ {} s makes them (the peaks table needs a whole forcing period)",
+                crate::numbers::short(r.t_last()),
+                crate::numbers::short(start),
+                time_end_reaching(start)
             ),
         );
         return Ok(());
@@ -147,9 +148,9 @@ fn settled_mean(r: &Report, f: impl Fn(&crate::output::TimeseriesRow) -> Option<
 fn unsettled(r: &Report) -> String {
     let (a, b) = settled_window(r);
     format!(
-        "not measured: no output row in the last 0.2 s of the settling (t = {} … {b} s), the run ends at t = {:.2} s; a run with time.end ≥ {b} s measures it",
+        "not measured: no output row in the last 0.2 s of the settling (t = {} … {b} s), the run ends at t = {} s; a run with time.end ≥ {b} s measures it",
         Num(a),
-        r.t_end
+        crate::numbers::short(r.t_end)
     )
 }
 
@@ -301,9 +302,9 @@ fn peaks_table(r: &mut Report, th: &Theory3) {
         let period = std::f64::consts::TAU / r.case.excitation.omega.unwrap_or(f64::NAN);
         let start = r.resolved.excitation_start;
         let why = format!(
-            "the run ends at t = {:.2} s, before one forcing period (T = {period:.3} s from t = {start} s) is complete; a run with time.end ≥ {} s gives it",
-            r.t_end,
-            time_end_reaching(&r.case, start + period)
+            "the run ends at t = {} s, before one forcing period (T = {period:.3} s from t = {start} s) is complete; a run with time.end ≥ {} s gives it",
+            crate::numbers::short(r.t_end),
+            time_end_reaching(start + period)
         );
         let _ = writeln!(r.md, "No peaks table: {why}.");
         r.leave_out("the peaks table", why);
@@ -362,8 +363,8 @@ fn free_decay(r: &mut Report) {
     };
     let Some(period) = mean_period(&pts) else {
         let why = format!(
-            "the run ends at t = {:.2} s, with fewer than two upward crossings at the +x gauge after the forcing stops at t = {from:.3} s; a run with time.end ≥ {:.1} s (2.5 periods T₁ = {t1:.3} s of free sloshing) measures it",
-            r.t_end,
+            "the run ends at t = {} s, with fewer than two upward crossings at the +x gauge after the forcing stops at t = {from:.3} s; a run with time.end ≥ {:.1} s (2.5 periods T₁ = {t1:.3} s of free sloshing) measures it",
+            crate::numbers::short(r.t_end),
             from + 2.5 * t1
         );
         let _ = writeln!(r.md, "\nNo free-sloshing period: {why}.");

@@ -54,14 +54,20 @@ fn columns(prefix: &str, q: Option<&Quantities>) -> Vec<(String, String)> {
     out
 }
 
-fn read_row(dir: &Path, m: &Manifest, index: usize) -> Row {
+/// What point `index` gave; a summary whose case is not valid (an edited file) is refused,
+/// naming the file: its case would reach the model curves.
+fn read_row(dir: &Path, m: &Manifest, index: usize) -> Result<Row, String> {
     let run = m.run_dir(dir, index);
     let state = manifest::state(&run);
-    let v = crate::run_files::read_json(&run.join("summary.json")).ok();
-    let case = v.as_ref().and_then(|v| serde_json::from_value(v["case"].clone()).ok());
+    let path = run.join("summary.json");
+    let v = crate::run_files::read_json(&path).ok();
+    let case: Option<Case> = v.as_ref().and_then(|v| serde_json::from_value(v["case"].clone()).ok());
+    if let Some(Err((field, e))) = case.as_ref().map(Case::validate) {
+        return Err(format!("{}: case: field `{field}`: {e} (was the file edited?)", path.display()));
+    }
     let design = v.as_ref().and_then(|v| serde_json::from_value(v["design"].clone()).ok());
     let steps = v.as_ref().and_then(|v| v["steps_planned"].as_u64()).unwrap_or(0);
-    Row { index, state, case, steps, design }
+    Ok(Row { index, state, case, steps, design })
 }
 
 /// Writes sweep.csv and the figures into the sweep directory, which it owns for the time (its
@@ -69,9 +75,11 @@ fn read_row(dir: &Path, m: &Manifest, index: usize) -> Row {
 /// exit 2); returns the paths written.
 pub fn collect(dir: &Path) -> Result<Vec<PathBuf>, RunError> {
     let m = Manifest::read(dir).map_err(RunError::BadInput)?;
+    let rows: Vec<Row> =
+        (0..m.points.len()).map(|i| read_row(dir, &m, i)).collect::<Result<_, _>>().map_err(RunError::BadInput)?;
     let mut owner = owner_waiting(dir)?;
     let stage = Staging::new(&mut owner)?;
-    stage_files(dir, &m, stage.path()).map_err(RunError::Io)?;
+    stage_files(&m, &rows, stage.path()).map_err(RunError::Io)?;
     stage.publish(&mut owner)
 }
 
@@ -80,7 +88,7 @@ pub fn collect(dir: &Path) -> Result<Vec<PathBuf>, RunError> {
 fn owner_waiting(dir: &Path) -> Result<RunDir, RunError> {
     let deadline = std::time::Instant::now() + std::time::Duration::from_secs(30);
     loop {
-        match RunDir::open_or_start(dir) {
+        match RunDir::open_or_start(dir, crate::run_dir::Kind::Sweep) {
             Err(RunError::Busy(_)) if std::time::Instant::now() < deadline => {
                 std::thread::sleep(std::time::Duration::from_millis(200));
             }
@@ -90,9 +98,8 @@ fn owner_waiting(dir: &Path) -> Result<RunDir, RunError> {
 }
 
 /// sweep.csv and plots/ into the staging directory.
-fn stage_files(dir: &Path, m: &Manifest, stage: &Path) -> Result<(), String> {
-    let rows: Vec<Row> = (0..m.points.len()).map(|i| read_row(dir, m, i)).collect();
-    write_csv(stage, m, &rows)?;
+fn stage_files(m: &Manifest, rows: &[Row], stage: &Path) -> Result<(), String> {
+    write_csv(stage, m, rows)?;
     let plots = stage.join("plots");
     std::fs::create_dir(&plots).map_err(|e| format!("cannot create {}: {e}", plots.display()))?;
     let done: Vec<&Row> =

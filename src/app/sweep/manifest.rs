@@ -93,7 +93,38 @@ impl Manifest {
         if m.version != VERSION {
             return Err(format!("{}: version {} (this build reads {VERSION})", path.display(), m.version));
         }
+        m.check_points().map_err(|e| format!("{}: {e} (was the file edited?)", path.display()))?;
         Ok(m)
+    }
+
+    /// The caps and names a prepared sweep obeys, checked again when its sweep.json is read
+    /// back: at most `MAX_POINTS` points, numbered in order, each with a label of at most
+    /// `MAX_LABEL` characters of a file name and its run directory `runs/NNN-label` (never a
+    /// path that leaves the sweep directory).
+    fn check_points(&self) -> Result<(), String> {
+        use super::spec::{MAX_LABEL, MAX_POINTS};
+        if self.points.len() > MAX_POINTS {
+            return Err(format!("{} points, more than the {MAX_POINTS} a sweep may have", self.points.len()));
+        }
+        for (i, p) in self.points.iter().enumerate() {
+            let label = crate::numbers::excerpt(&p.label);
+            let named = p.label.chars().all(|c| c.is_ascii_alphanumeric() || "._-".contains(c));
+            if p.index != i {
+                return Err(format!("point {i} says it is point {}", p.index));
+            }
+            if p.label.len() > MAX_LABEL || !named || p.label.is_empty() {
+                return Err(format!(
+                    "point {i}: the label \"{label}\" is not a run directory's name (at most {MAX_LABEL} letters, digits and ._-)"
+                ));
+            }
+            if p.dir != format!("runs/{i:03}-{}", p.label) {
+                return Err(format!(
+                    "point {i}: its run directory \"{}\" is not runs/{i:03}-{label}",
+                    crate::numbers::excerpt(&p.dir)
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// Writes the manifest into a new sweep directory, or checks that the one there is the same.

@@ -35,6 +35,8 @@ pub fn prepare(sweep_file: &Path, set: &[String], out: &Path) -> Result<Manifest
     let sweep = spec::Sweep::load(sweep_file).and_then(|s| s.with_overrides(set)).map_err(|e| e.to_string())?;
     let points = sweep.expand().map_err(|e| e.to_string())?;
     let m = Manifest::from_sweep(&sweep, points)?;
+    crate::inputs::refuse_where_inputs_live(out, &[sweep.file.clone(), sweep.case_file.clone()])
+        .map_err(|e| e.to_string())?;
     m.prepare(out)?;
     Ok(m)
 }

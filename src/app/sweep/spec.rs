@@ -202,8 +202,9 @@ impl Sweep {
         let mut parameters: Vec<(String, f64)> = combo.iter().flat_map(|v| v.parameters.clone()).collect();
         let labels: Vec<&str> = combo.iter().map(|v| v.label.as_str()).collect();
         let label = if labels.is_empty() { "base".to_string() } else { labels.join("_") };
+        let quoted = crate::numbers::excerpt(&label);
         let what =
-            |e: &dyn std::fmt::Display| SpecError(format!("{}: point {index} ({label}): {e}", self.file.display()));
+            |e: &dyn std::fmt::Display| SpecError(format!("{}: point {index} ({quoted}): {e}", self.file.display()));
         // ω₁ of this point's tank (its other overrides applied), for the axes given in ω₁.
         if combo.iter().any(|v| v.omega1.is_some()) {
             let set: Vec<String> = self.spec.set.iter().chain(&overrides).cloned().collect();

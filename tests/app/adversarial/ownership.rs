@@ -95,3 +95,44 @@ fn a_manifest_listing_the_lock_is_refused() {
     assert!(dir.join("r/.sloshsph.lock").exists());
     assert_eq!(crate::reliability_util::files(&dir.join("r")), before);
 }
+
+/// `--force` deletes only what the same command wrote there before: `compare A B --out A`
+/// (or `B`) never deletes the runs it reads, `compare`/`study --out D --force` never delete a
+/// finished run D, and `run --out SWEEP_DIR --force` never touches a sweep's directory; each is
+/// refused (exit 2) with every file left as it was. Its own earlier directory a command replaces.
+#[test]
+fn force_never_deletes_an_input_or_another_commands_directory() {
+    use crate::reliability_util::files;
+    let d = sloshsph::tempdir::tempdir().unwrap();
+    let dir = d.path();
+    for r in ["a", "b", "d"] {
+        tiny_run(dir, r, "0.2");
+    }
+    let refused = |args: &[&str], victim: &str| {
+        let before = files(&dir.join(victim));
+        let o = cmd_in(dir, args, 120);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", text(&o));
+        assert_eq!(files(&dir.join(victim)), before, "{args:?} changed {victim}");
+    };
+    refused(&["compare", "a", "b", "--out", "a", "--force"], "a");
+    refused(&["compare", "a", "b", "--out", "b", "--force"], "b");
+    refused(&["compare", "a", "b", "--out", "d", "--force"], "d");
+    let p = paper();
+    let mut study = vec!["study", "spacing", p.as_str(), "--factors", "1", "--out", "d", "--force", "--backend", "cpu"];
+    study.extend(["--quiet", "--set", "time.end=0.2"]);
+    study.extend(TINY);
+    refused(&study, "d");
+    let s = sweep_file(dir, &p, "0.1");
+    let o = cmd_in(dir, &["sweep", s.to_str().unwrap(), "--out", "sw", "--jobs", "1", "--backend", "cpu"], 120);
+    assert!(o.status.success(), "{}", text(&o));
+    let mut run = vec!["run", p.as_str(), "--out", "sw", "--force", "--backend", "cpu", "--quiet"];
+    run.extend(["--set", "time.end=0.1"]);
+    run.extend(TINY);
+    refused(&run, "sw");
+    // A comparison replaces its own earlier comparison.
+    for _ in 0..2 {
+        let o = cmd_in(dir, &["compare", "a", "b", "--out", "cmp", "--force"], 120);
+        assert!(o.status.success(), "{}", text(&o));
+    }
+    refused(&["compare", "a", "cmp", "--out", "cmp", "--force"], "cmp");
+}
