@@ -268,7 +268,7 @@ impl<'a> Run<'a> {
         let per_particle = crate::cores::of(case).state_bytes_per_particle(case.scheme.kind) as u64;
         let reserve =
             crate::reserve::needed(self.loaded, layout.particles() as u64, layout.watched() as u64, per_particle);
-        crate::reserve::make(&mut self.dir, reserve);
+        crate::reserve::make(&mut self.dir, reserve).map_err(RunError::Io)?;
         let started = Instant::now();
         let outcome = self.steps(n, &started).and_then(|o| self.finish_rows(o));
         match outcome {

@@ -214,9 +214,10 @@ fn local(out: &Path, m: &Manifest, args: &SweepArgs, exe: PathBuf) -> ExitCode {
         crate::note!("sweep interrupted: run the same command again to continue (finished points are kept)");
         return ExitCode::from(EXIT_INTERRUPTED);
     }
+    let elsewhere = if t.elsewhere > 0 { format!(", {} by another process", t.elsewhere) } else { String::new() };
     crate::note!(
-        "sweep done: {} completed ({} before), {} failed{}",
-        t.skipped + t.completed,
+        "sweep done: {} completed ({} before{elsewhere}), {} failed{}",
+        t.skipped + t.elsewhere + t.completed,
         t.skipped,
         t.failed,
         if t.busy > 0 { format!(", {} running in another process", t.busy) } else { String::new() }

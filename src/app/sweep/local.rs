@@ -28,6 +28,9 @@ pub struct Tally {
     /// Points another process was running (their run directory's lock was held) until the
     /// grace below ran out: running, not failed.
     pub busy: usize,
+    /// Points another process (a second sweep into the same directory) completed while this
+    /// one ran: found completed when their turn came, not counted as this sweep's.
+    pub elsewhere: usize,
 }
 
 /// How long a point whose run directory is locked by another process is retried, once a
@@ -74,6 +77,12 @@ pub fn run(dir: &Path, m: &Manifest, opts: &LocalOptions) -> Result<Tally, Strin
     loop {
         while running.len() < jobs && !STOP.load(Ordering::SeqCst) {
             let Some((i, busy_since)) = queue.next_ready() else { break };
+            // Another sweep may have completed it meanwhile (then its run-one finds it done).
+            if super::manifest::state(&m.run_dir(dir, i)) == State::Completed {
+                tally.elsewhere += 1;
+                progress(m, &tally, running.len(), &started, i, "completed by another process");
+                continue;
+            }
             let child = spawn(dir, m, i, threads, opts)?;
             CHILDREN.lock().unwrap_or_else(|e| e.into_inner()).push(child.id());
             running.push((i, child, busy_since));
@@ -183,7 +192,7 @@ fn spawn(dir: &Path, m: &Manifest, i: usize, threads: usize, opts: &LocalOptions
 /// One line per finished point: counts, elapsed time and an estimate of the time left.
 fn progress(m: &Manifest, t: &Tally, running: usize, started: &Instant, i: usize, what: &str) {
     let done_now = t.completed + t.failed + t.interrupted;
-    let finished = t.skipped + t.completed + t.failed;
+    let finished = t.skipped + t.elsewhere + t.completed + t.failed;
     let elapsed = started.elapsed().as_secs_f64();
     let left = t.total.saturating_sub(finished + t.interrupted);
     let eta = if t.completed > 0 && !STOP.load(Ordering::SeqCst) {
@@ -195,7 +204,7 @@ fn progress(m: &Manifest, t: &Tally, running: usize, started: &Instant, i: usize
         "[{finished}/{}] point {i:03} ({}) {what} — {} completed, {} failed, {running} running, {:.1} s elapsed{eta}",
         t.total,
         m.points[i].label,
-        t.skipped + t.completed,
+        t.skipped + t.elsewhere + t.completed,
         t.failed,
         elapsed
     );

@@ -79,8 +79,10 @@ pub fn run_one(dir: &Path, index: usize, threads: usize, backend: BackendChoice)
     // run-one of the point (another sweep) waits its turn as busy (exit 5) instead of reading a
     // state that is about to change and starting the point over.
     let point_lock = dir.join("runs").join(format!(".{}.lock", point.dir.trim_start_matches("runs/")));
-    let _held = crate::run_dir::lock_file(&point_lock, &run_dir)
-        .map_err(|e| (e.exit_code(), format!("point {index} is running in another process: {e}")))?;
+    let _held = crate::run_dir::lock_file(&point_lock, &run_dir).map_err(|e| match e {
+        RunError::Busy(_) => (e.exit_code(), format!("point {index} is running in another process: {e}")),
+        e => (e.exit_code(), format!("point {index}: {e}")),
+    })?;
     let state = manifest::state(&run_dir);
     let opts = RunOptions { out_dir: run_dir.clone(), force: true, quiet: false, threads, backend };
     crate::note!("point {index} ({}): {} in {}", point.label, state.name(), run_dir.display());

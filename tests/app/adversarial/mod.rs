@@ -6,12 +6,17 @@
 //! command gets its row in the scenario lists here.
 
 mod dimensions;
+mod edited;
+mod ends;
+mod limits;
 mod links;
 mod nonregular;
 mod nonsense;
 mod ownership;
 mod pipes;
+mod signals;
 mod sweeps;
+mod table;
 mod words;
 
 use crate::reliability_util::sloshsph;

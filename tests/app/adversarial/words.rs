@@ -139,3 +139,125 @@ fn the_auto_note_names_what_wgpu_sees() {
         assert!(note.contains("sees no adapter"), "{note} (adapters: {listed})");
     }
 }
+
+/// The longest run of digits in `text`.
+fn longest_digits(text: &str) -> usize {
+    text.split(|c: char| !c.is_ascii_digit()).map(str::len).max().unwrap_or(0)
+}
+
+/// Numbers are said with a few significant digits and an exponent: `time.cfl = 1e300` (301
+/// digits), `particles.spacing = 1e-300`, `fluid.density = 1e-30` ("51820354229067512.00×
+/// acoustic"), `tank.width = 1e30` (a 33-digit site count), `bench --steps 2⁶⁴ − 1`, and c0 of
+/// `check` (22.135944); ω = 1e30 is blamed on ω, not on the amplitude's line; a 20-digit
+/// integer is too large, not "invalid type: string".
+#[test]
+fn numbers_in_messages_are_short() {
+    let d = sloshsph::tempdir::tempdir().unwrap();
+    let dir = d.path();
+    let p = paper();
+    for set in ["time.cfl=1e300", "particles.spacing=1e-300", "fluid.density=1e-30", "tank.width=1e30"] {
+        let o = cmd_in(dir, &["check", &p, "--set", set], 60);
+        assert!(longest_digits(&text(&o)) < 12, "{set}: {}", text(&o));
+    }
+    let o = cmd_in(dir, &["check", &p], 60);
+    assert!(text(&o).contains("c0 = 26.63 m/s") && longest_digits(&text(&o)) < 7, "{}", text(&o));
+    let o = cmd_in(dir, &["check", &p, "--set", "excitation.omega=1e30"], 60);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).contains("field `excitation.omega`") && !text(&o).contains("amplitude"), "{}", text(&o));
+    for set in ["time.end=18446744073709551615", "output.time_window=18446744073709551615"] {
+        let o = cmd_in(dir, &["check", &p, "--set", set], 60);
+        assert_eq!(o.status.code(), Some(2));
+        assert!(text(&o).contains("too large") && !text(&o).contains("invalid type"), "{set}: {}", text(&o));
+    }
+    let bench = ["bench", "--case", &p, "--backend", "cpu", "--factors", "1", "--out", "b.csv"];
+    let o = cmd_in(dir, &[&bench[..], &["--steps", "18446744073709551615"]].concat(), 30);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(!text(&o).contains("18446744073709551616") && !dir.join("b.csv").exists(), "{}", text(&o));
+}
+
+/// An error quotes at most 80 characters of an input, then its length: a 300-digit `--set`
+/// value (a 680-byte message), a case name of 10 MB (a 10 MB message), a 40 163-byte sweep label.
+#[test]
+fn inputs_are_quoted_as_excerpts() {
+    let d = sloshsph::tempdir::tempdir().unwrap();
+    let dir = d.path();
+    let p = paper();
+    let digits = format!("particles.spacing=0.{}1", "0".repeat(300));
+    let o = cmd_in(dir, &["check", &p, "--set", &digits], 60);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).len() < 400 && longest_digits(&text(&o)) < 90, "{}", text(&o));
+    let case = fs::read_to_string(&p).unwrap();
+    let big_name = case.replacen("name = \"ono2007-sloshing\"", &format!("name = \"{}\"", "x".repeat(10_000_000)), 1);
+    let big_width = case.replacen("width = 1.0", &format!("width = \"{}\"", "y".repeat(10_000_000)), 1);
+    for (file, text_of) in [("name.toml", big_name), ("width.toml", big_width)] {
+        fs::write(dir.join(file), text_of).unwrap();
+        let o = cmd_in(dir, &["check", file], 60);
+        assert!(text(&o).len() < 3000, "{file}: {} bytes", text(&o).len());
+        assert!(text(&o).contains("(10000"), "{file}: {}", text(&o));
+    }
+    let f = dir.join("l.toml");
+    let long = "z".repeat(40_000);
+    fs::write(&f, format!("name = \"l\"\ncase = \"{p}\"\n[[axis]]\nkey = \"name\"\nvalues = [\"{long}\"]\n")).unwrap();
+    let o = cmd_in(dir, &["sweep", f.to_str().unwrap(), "--out", "sw", "--prepare-only"], 60);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).len() < 1000 && text(&o).contains("bytes)"), "{}", text(&o));
+}
+
+/// After a blow-up the remedy fits the case: `scheme.negative_pressure = "clamp"` is offered to
+/// the literal scheme only, not to the clamped case that already uses it; the report of a run
+/// that ends 0.01 s into the shaking does not say it ends before the shaking starts.
+#[test]
+fn remedies_and_reasons_fit_the_run() {
+    let d = sloshsph::tempdir::tempdir().unwrap();
+    let dir = d.path();
+    let p = paper();
+    for (np, clamp_offered) in [("clamp", false), ("keep", true)] {
+        let mut args = vec!["run", p.as_str(), "--out", np, "--backend", "cpu", "--quiet", "--set", "time.dt=5e-3"];
+        let set = format!("scheme.negative_pressure=\"{np}\"");
+        args.extend(["--set", &set, "--set", "time.end=2"]);
+        args.extend(TINY);
+        let o = cmd_in(dir, &args, 120);
+        assert_eq!(o.status.code(), Some(1), "{np}: {}", text(&o));
+        assert_eq!(text(&o).contains("negative_pressure = \"clamp\""), clamp_offered, "{np}: {}", text(&o));
+    }
+    let mut args = vec!["run", p.as_str(), "--out", "short", "--backend", "cpu", "--quiet"];
+    args.extend(["--set", "particles.spacing=0.05", "--set", "time.settling=0.01", "--set", "time.end=0.02"]);
+    assert!(cmd_in(dir, &args, 60).status.success());
+    let o = cmd_in(dir, &["report", "short"], 120);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(!text(&o).contains("before the shaking starts"), "{}", text(&o));
+}
+
+/// Two sweeps of four points into one directory at once: each counts only the points it ran
+/// (each said "4 completed (0 before)" though each ran 2), so the two counts add up to four.
+#[test]
+fn two_sweeps_into_one_directory_count_only_their_own_points() {
+    let d = sloshsph::tempdir::tempdir().unwrap();
+    let dir = d.path();
+    let f = dir.join("four.toml");
+    fs::write(
+        &f,
+        format!(
+            "name = \"four\"\ncase = \"{}\"\nset = [\"time.end=0.6\", \"particles.spacing=0.05\", \"time.settling=0.1\"]\n[[axis]]\nkey = \"excitation.omega\"\nvalues = [3.0, 3.5, 4.0, 4.5]\n",
+            paper()
+        ),
+    )
+    .unwrap();
+    let args = ["sweep", f.to_str().unwrap(), "--out", "sw", "--jobs", "1", "--threads", "1", "--backend", "cpu"];
+    let first = sloshsph().current_dir(dir).args(args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    std::thread::sleep(Duration::from_millis(300));
+    let second = cmd_in(dir, &args, 300);
+    let first = first.wait_with_output().unwrap();
+    let own = |o: &Output| -> usize {
+        let t = text(o);
+        let line = t.lines().find(|l| l.starts_with("sweep done: ")).unwrap_or_else(|| panic!("{t}"));
+        let nums: Vec<usize> =
+            line.split(|c: char| !c.is_ascii_digit()).filter(|s| !s.is_empty()).map(|s| s.parse().unwrap()).collect();
+        // "N completed (B before[, E by another process]), F failed…"
+        let elsewhere = if line.contains("by another process") { nums[2] } else { 0 };
+        nums[0] - nums[1] - elsewhere
+    };
+    assert_eq!(first.status.code(), Some(0), "{}", text(&first));
+    assert!(matches!(second.status.code(), Some(0 | 5)), "{}", text(&second));
+    assert_eq!(own(&first) + own(&second), 4, "first: {}\nsecond: {}", text(&first), text(&second));
+}
