@@ -16,7 +16,7 @@ fn table_after(md: &str, heading: &str) -> Vec<Vec<String>> {
         .skip_while(|l| !l.starts_with('|'))
         .take_while(|l| l.starts_with('|'))
         .skip(2)
-        .map(|l| split_row(l))
+        .map(split_row)
         .collect()
 }
 
