@@ -325,7 +325,7 @@ fn report_in(run_dir: &std::path::Path) -> Result<crate::written::Written, (u8, 
     // The run's files are input: an edited one is refused before anything is written.
     let record = crate::run_files::read_run(run_dir).map_err(|e| (exit::BAD_INPUT, e))?;
     let stage = crate::staging::Staging::new(&mut owner).map_err(code)?;
-    let staged = crate::report::report(run_dir, record, stage.path()).map_err(|e| (exit::FAILED, e))?;
+    let staged = crate::report::report(run_dir, record, stage.path())?;
     stage.publish(&mut owner).map_err(code)?;
     Ok(crate::written::Written { path: run_dir.join("report").join("report.md"), left_out: staged.left_out })
 }

@@ -5,7 +5,7 @@
 use std::fmt;
 
 /// The one formatter of numbers and quoted inputs in messages (the case crate's, shared).
-pub use sloshsph_case::numbers::{count, derived, excerpt, short};
+pub use sloshsph_case::numbers::{count, derived, excerpt, excerpt_quoted, short};
 
 /// An `f64` that never prints as a negative (or signed) zero.
 #[derive(Clone, Copy, Debug, PartialEq)]

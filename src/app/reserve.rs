@@ -2,8 +2,9 @@
 //! the summary and the manifest would fail as the CSV did, leaving a run that cannot be
 //! resumed; so a run holds `.sloshsph-reserve` (listed in its manifest) of the size they need,
 //! and frees it just before it writes them: after a failed write (exit 4), and at the end of
-//! every run. A file-size limit (`ulimit -f`) is per file: there the reserve may not be made
-//! (a warning says so), and the checkpoint is written when it fits under the limit.
+//! every run. A disk without that room stops the run before its first step. A file-size limit
+//! (`ulimit -f`) is per file: there the reserve may not be made (a warning says so), and the
+//! checkpoint is written when it fits under the limit.
 
 use crate::run_dir::RunDir;
 use sloshsph_case::LoadedCase;

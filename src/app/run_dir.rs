@@ -200,12 +200,15 @@ fn read_manifest(dir: &Path) -> Result<Option<Manifest>, RunError> {
     }
     let text =
         crate::run_files::read_text(&path, sloshsph_case::bounded::MAX_JSON_BYTES).map_err(RunError::BadInput)?;
-    let m: Manifest = serde_json::from_str(&text)
-        .map_err(|e| RunError::BadInput(format!("{}: not a sloshsph manifest ({e})", path.display())))?;
+    let m: Manifest = serde_json::from_str(&text).map_err(|e| {
+        let e = crate::numbers::excerpt_quoted(&e.to_string());
+        RunError::BadInput(format!("{}: not a sloshsph manifest ({e})", path.display()))
+    })?;
     if let Some(bad) = m.files.iter().find(|f| !safe_relative(f)) {
         return Err(RunError::BadInput(format!(
-            "{}: entry {bad:?} is not a file a command writes inside the directory (the manifest was edited): nothing is deleted; remove the directory's files yourself or choose another",
-            path.display()
+            "{}: entry {:?} is not a file a command writes inside the directory (the manifest was edited): nothing is deleted; remove the directory's files yourself or choose another",
+            path.display(),
+            crate::numbers::excerpt(bad)
         )));
     }
     Ok(Some(m))

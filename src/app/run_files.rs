@@ -35,7 +35,8 @@ pub fn read_text(path: &Path, cap: u64) -> Result<String, String> {
 /// A JSON file the program wrote (summary.json, sweep.json), read back bounded.
 pub fn read_json(path: &Path) -> Result<serde_json::Value, String> {
     let text = read_text(path, sloshsph_case::bounded::MAX_JSON_BYTES)?;
-    serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
+    serde_json::from_str(&text)
+        .map_err(|e| format!("{}: {}", path.display(), crate::numbers::excerpt_quoted(&e.to_string())))
 }
 
 /// Rows of a CSV file with a header; errors name the file and row.
@@ -45,7 +46,11 @@ pub fn read_csv<T: serde::de::DeserializeOwned>(path: &Path) -> Result<Vec<T>, S
     let mut r = csv::Reader::from_reader(bytes.as_slice());
     r.deserialize()
         .enumerate()
-        .map(|(i, row)| row.map_err(|e| format!("{}: row {}: {e}", path.display(), i + 2)))
+        .map(|(i, row)| {
+            row.map_err(|e| {
+                format!("{}: row {}: {}", path.display(), i + 2, crate::numbers::excerpt_quoted(&e.to_string()))
+            })
+        })
         .collect()
 }
 
@@ -88,12 +93,13 @@ pub struct RunRecord {
 
 /// Reads and checks RUN_DIR/summary.json and RUN_DIR/timeseries.csv.
 pub fn read_run(dir: &Path) -> Result<RunRecord, String> {
+    use crate::numbers::{excerpt, excerpt_quoted};
     let path = dir.join("summary.json");
     let summary = read_json(&path)?;
     let bad = |what: String| format!("{}: {what} (was the file edited?)", path.display());
-    let case: sloshsph_case::Case =
-        serde_json::from_value(summary["case"].clone()).map_err(|e| bad(format!("case: {e}")))?;
-    case.validate().map_err(|(field, m)| bad(format!("case: field `{field}`: {m}")))?;
+    let case: sloshsph_case::Case = serde_json::from_value(summary["case"].clone())
+        .map_err(|e| bad(format!("case: {}", excerpt_quoted(&e.to_string()))))?;
+    case.validate().map_err(|(field, m)| bad(format!("case: field `{}`: {}", excerpt(&field), excerpt_quoted(&m))))?;
     let resolved = sloshsph_case::Resolved::of(&case);
     let steps_of = |key: &str| summary[key].as_u64().ok_or_else(|| bad(format!("`{key}` is not a step count")));
     let (planned, done) = (steps_of("steps_planned")?, steps_of("steps_done")?);

@@ -105,7 +105,7 @@ fn collapse_snapshots(r: &mut Report, height: f64) -> Result<(), String> {
     picked.dedup();
     let mut snaps = Vec::new();
     for step in picked {
-        snaps.push((step, read_snapshot(r.dir, step)?));
+        snaps.push((step, r.input(read_snapshot(r.dir, step))?));
     }
     // The column's hydrostatic range: impacts on the far wall (far higher, briefly) are drawn red.
     let (rho, g) = (r.case.fluid.density, r.case.gravity);

@@ -109,6 +109,9 @@ pub(crate) struct Report<'a> {
     pub(crate) t_end: f64,
     /// What the report could not make: "what: why; what run would make it".
     pub(crate) left_out: Vec<String>,
+    /// Set when a run file the report reads (a snapshot, wall_pressure.csv) was refused: the
+    /// report then stops as for bad input (exit 2), not as one that could not finish.
+    pub(crate) bad_input: std::cell::Cell<bool>,
 }
 
 impl Report<'_> {
@@ -133,7 +136,15 @@ impl Report<'_> {
         if crate::run_files::snapshot_steps(self.dir).unwrap_or_default().is_empty() {
             return Ok(None);
         }
-        crate::run_files::nearest_snapshot(self.dir, want).map(Some)
+        self.input(crate::run_files::nearest_snapshot(self.dir, want)).map(Some)
+    }
+
+    /// A run file read for the report, passed on; its failure marks the report `bad_input`.
+    pub(crate) fn input<T>(&self, read: Result<T, String>) -> Result<T, String> {
+        if read.is_err() {
+            self.bad_input.set(true);
+        }
+        read
     }
 
     pub(crate) fn path(&self, file: &str) -> PathBuf {
@@ -165,14 +176,35 @@ fn pressure_scale<'a>(snaps: impl Iterator<Item = &'a [SnapRow]>) -> ColourScale
 
 /// Writes the report of RUN_DIR, read and checked as `record` (`run_files::read_run`), into
 /// `stage`/report/ (`crate::staging`, published into RUN_DIR by the caller); returns the path of
-/// report.md there and what it left out.
-pub fn report(run_dir: &Path, record: RunRecord, stage: &Path) -> Result<Written, String> {
+/// report.md there and what it left out. The error: (exit status, message): 2 when a run file it
+/// read was refused, 1 when the report could not be finished.
+pub fn report(run_dir: &Path, record: RunRecord, stage: &Path) -> Result<Written, (u8, String)> {
     let RunRecord { summary, case, rows } = record;
     let out = stage.join("report");
-    std::fs::create_dir(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let failed = |e: String| (crate::exit::FAILED, e);
+    std::fs::create_dir(&out).map_err(|e| failed(format!("cannot create {}: {e}", out.display())))?;
     let resolved = Resolved::of(&case);
     let t_end = summary["t_end"].as_f64().unwrap_or_else(|| rows.last().map_or(0.0, |x| x.t));
-    let mut r = Report { dir: run_dir, out, case, resolved, rows, md: String::new(), t_end, left_out: Vec::new() };
+    let mut r = Report {
+        dir: run_dir,
+        out,
+        case,
+        resolved,
+        rows,
+        md: String::new(),
+        t_end,
+        left_out: Vec::new(),
+        bad_input: Default::default(),
+    };
+    write(&mut r, &summary).map_err(|e| {
+        let code = if r.bad_input.get() { crate::exit::BAD_INPUT } else { crate::exit::FAILED };
+        (code, e)
+    })
+}
+
+/// report.md and the figures of `r`, with the run's `summary`.
+fn write(r: &mut Report, summary: &serde_json::Value) -> Result<Written, String> {
+    let run_dir = r.dir;
     let _ = writeln!(r.md, "# Validation report: {}\n", r.case.name);
     let _ = writeln!(
         r.md,
@@ -189,11 +221,11 @@ pub fn report(run_dir: &Path, record: RunRecord, stage: &Path) -> Result<Written
     let _ = writeln!(r.md, "| quantity | value |\n|---|---|");
     let released_column = r.case.excitation.kind == ExcitationKind::None && !r.case.fluid.blocks.is_empty();
     if r.case.tank.shape.dim() == 3 {
-        tank3d::section(&mut r)?
+        tank3d::section(r)?
     } else if released_column {
-        dam_break::section(&mut r)?
+        dam_break::section(r)?
     } else {
-        tank2d::section(&mut r)?
+        tank2d::section(r)?
     }
 
     let _ = writeln!(r.md, "\n## Figures\n");
@@ -215,7 +247,7 @@ pub fn report(run_dir: &Path, record: RunRecord, stage: &Path) -> Result<Written
     }
     let path = r.out.join("report.md");
     std::fs::write(&path, &r.md).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-    Ok(Written { path, left_out: r.left_out })
+    Ok(Written { path, left_out: r.left_out.clone() })
 }
 
 /// Where Housner (1957) and linear potential flow do not apply, the note each figure carries.

@@ -497,7 +497,7 @@ struct PressureRow {
 /// within `PROFILE_WINDOW` of it (the instantaneous SPH pressure carries acoustic noise of the
 /// order of these small dynamic pressures).
 fn pressure_profile(r: &mut Report) -> Result<(), String> {
-    let rows: Vec<PressureRow> = read_csv(&r.dir.join("wall_pressure.csv"))?;
+    let rows: Vec<PressureRow> = r.input(read_csv(&r.dir.join("wall_pressure.csv")))?;
     let start = r.resolved.excitation_start;
     let rest = r.rows.iter().filter(|x| x.t <= start).map(|x| x.step).max().unwrap_or(0);
     let peak = r

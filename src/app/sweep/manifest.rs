@@ -89,7 +89,8 @@ impl Manifest {
         let path = dir.join(FILE);
         let text = sloshsph_case::bounded::read_text(&path, sloshsph_case::bounded::MAX_JSON_BYTES)
             .map_err(|e| format!("{}: {e} (is {} a sweep directory?)", path.display(), dir.display()))?;
-        let m: Manifest = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        let m: Manifest = serde_json::from_str(&text)
+            .map_err(|e| format!("{}: {}", path.display(), crate::numbers::excerpt_quoted(&e.to_string())))?;
         if m.version != VERSION {
             return Err(format!("{}: version {} (this build reads {VERSION})", path.display(), m.version));
         }

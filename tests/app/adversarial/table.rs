@@ -12,12 +12,7 @@ fn reliability_md() -> String {
 /// The rows of the first table after the heading `heading`, as cells.
 fn table_after(md: &str, heading: &str) -> Vec<Vec<String>> {
     let rest = &md[md.find(heading).unwrap_or_else(|| panic!("no {heading}"))..];
-    rest.lines()
-        .skip_while(|l| !l.starts_with('|'))
-        .take_while(|l| l.starts_with('|'))
-        .skip(2)
-        .map(split_row)
-        .collect()
+    rest.lines().skip_while(|l| !l.starts_with('|')).take_while(|l| l.starts_with('|')).skip(2).map(split_row).collect()
 }
 
 /// The cells of a table row (`\|` inside a cell is a `|`).
