@@ -325,7 +325,10 @@ fn report_in(run_dir: &std::path::Path) -> Result<crate::written::Written, (u8, 
     // The run's files are input: an edited one is refused before anything is written.
     let record = crate::run_files::read_run(run_dir).map_err(|e| (exit::BAD_INPUT, e))?;
     let stage = crate::staging::Staging::new(&mut owner).map_err(code)?;
-    let staged = crate::report::report(run_dir, record, stage.path())?;
+    let staged = match crate::report::report(run_dir, record, stage.path()) {
+        Ok(s) => s,
+        Err(e) => return Err(stage.discard(&mut owner, e)),
+    };
     stage.publish(&mut owner).map_err(code)?;
     Ok(crate::written::Written { path: run_dir.join("report").join("report.md"), left_out: staged.left_out })
 }
@@ -346,7 +349,10 @@ fn compare_in(
     let mut owner =
         crate::run_dir::RunDir::create(out, crate::run_dir::Kind::Compare, force, run_dirs).map_err(code)?;
     let stage = crate::staging::Staging::new(&mut owner).map_err(code)?;
-    let staged = crate::compare::compare(run_dirs, stage.path()).map_err(|e| (exit::BAD_INPUT, e))?;
+    let staged = match crate::compare::compare(run_dirs, stage.path()) {
+        Ok(s) => s,
+        Err(e) => return Err(stage.discard(&mut owner, (exit::BAD_INPUT, e))),
+    };
     stage.publish(&mut owner).map_err(code)?;
     Ok(crate::written::Written { path: out.join("compare.md"), left_out: staged.left_out })
 }
@@ -522,6 +528,11 @@ fn cmd_bench(
             ),
         );
     }
+    if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty())
+        && !parent.is_dir()
+    {
+        return fail(exit::BAD_INPUT, format!("{}: no such directory for --out", parent.display()));
+    }
     // --profile also writes FILE.passes.csv, a new file as well: refused before the bench runs.
     let passes_csv = out.with_extension("passes.csv");
     if profile && std::fs::symlink_metadata(&passes_csv).is_ok() {
@@ -610,7 +621,7 @@ fn cmd_study(study: Study) -> ExitCode {
         Err(e) => return code(e),
     };
     if let Err(e) = crate::study::spacing(&loaded, &factors, &out, &backend, force, quiet, stage.path()) {
-        return fail(exit::FAILED, e);
+        return fail(exit::FAILED, stage.discard(&mut owner, e));
     }
     match stage.publish(&mut owner) {
         Ok(_) => {

@@ -39,14 +39,23 @@ pub fn plan(dir: &Path, overrides: &[String]) -> Result<ResumePlan, RunError> {
     original.validate().map_err(|(f, m)| bad(format!("{name}: case field `{f}`: {m}")))?;
     let original_dt = sloshsph_case::Resolved::of(&original).dt;
     if header.dt.to_bits() != original_dt.to_bits() {
-        return Err(bad(format!("{name}: dt {} does not match its case's dt {original_dt}", header.dt)));
+        return Err(bad(format!(
+            "{name}: dt {} does not match its case's dt {}",
+            sloshsph_case::numbers::short(header.dt),
+            sloshsph_case::numbers::short(original_dt)
+        )));
     }
     let loaded = changed_case(&header, overrides)?;
     let (case, r) = (&loaded.case, &loaded.resolved);
     if r.dt.to_bits() != header.dt.to_bits() {
         return Err(bad(format!(
             "these overrides change the time step from {} s to {} s (dt = \"cfl\" follows c0 = √(γB/ρ0)); the checkpoint's step {} is t = step · dt only at {} s: add --set time.dt={} to keep it",
-            header.dt, r.dt, header.step, header.dt, header.dt
+            sloshsph_case::numbers::short(header.dt),
+            sloshsph_case::numbers::short(r.dt),
+            header.step,
+            sloshsph_case::numbers::short(header.dt),
+            // Exact: the pinned dt must give the checkpoint's bits.
+            header.dt
         )));
     }
     // At step `steps` the state at time.end is still to be measured: that is left to run.

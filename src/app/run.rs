@@ -105,14 +105,14 @@ pub fn resume_run(opts: &RunOptions, overrides: &[String]) -> Result<Summary, Ru
     let h = &plan.header;
     let sim = start_simulation(&plan.loaded, opts, Some(Restore { state: &plan.state, step: h.step }))?;
     let mut dir = plan.dir;
+    // Snapshots go into a real particles/ (a link or a file there is refused, exit 2).
+    dir.subdir(crate::output::SNAPSHOT_DIR)?;
     // From here on files change: the stale summary goes, the CSVs are cut to the checkpoint.
     let summary = opts.out_dir.join("summary.json");
     if dir.wrote("summary.json") && summary.exists() {
         std::fs::remove_file(&summary)
             .map_err(|e| RunError::Io(format!("cannot remove {}: {e}", summary.display())))?;
     }
-    // Snapshots go into a real particles/ (a link or a file there is refused, exit 2).
-    dir.subdir(crate::output::SNAPSHOT_DIR)?;
     let ts = CsvOut::append(dir.claim("timeseries.csv")?, h.timeseries_len, h.timeseries_hash)?;
     let wp = CsvOut::append(dir.claim("wall_pressure.csv")?, h.wall_pressure_len, h.wall_pressure_hash)?;
     let gs = CsvOut::append(dir.claim("gauges.csv")?, h.gauges_len, h.gauges_hash)?;

@@ -48,6 +48,16 @@ impl Kind {
         }
     }
 
+    /// The subdirectories the command writes into: each must be a real directory where it exists
+    /// (a link or a file there is refused before anything is deleted or written).
+    fn subdirs(self) -> &'static [&'static str] {
+        match self {
+            Kind::Run => &[crate::output::SNAPSHOT_DIR, "report"],
+            Kind::Sweep => &["plots", "runs", "logs"],
+            Kind::Compare | Kind::Study => &[],
+        }
+    }
+
     /// The kind of a manifest written before manifests named their command: told by the file
     /// only that command writes (None when it lists none of them).
     fn of_files(files: &BTreeSet<String>) -> Option<Kind> {
@@ -152,6 +162,11 @@ pub fn lock_file(path: &Path, what: &Path) -> Result<File, RunError> {
         .open(&path)
         .map_err(|e| match e.raw_os_error() {
             Some(libc::ELOOP) => not_a_lock(),
+            // Its directory is missing or is not one: the layout was changed, not the disk.
+            Some(libc::ENOENT | libc::ENOTDIR) => RunError::BadInput(format!(
+                "cannot create the lock file {}: {e} (is it inside a directory a sloshsph command made?)",
+                path.display()
+            )),
             _ => RunError::Io(format!("cannot create the lock file {}: {e}", path.display())),
         })?;
     if !f.metadata().is_ok_and(|m| m.is_file()) {
@@ -247,6 +262,8 @@ impl RunDir {
         // Read again under the lock: another command may have changed it meanwhile.
         if let Some(old) = read_manifest(dir)? {
             check_kind(dir, &old, kind)?;
+            check_entries(dir, &old)?;
+            check_subdirs(dir, kind)?;
             for f in &old.files {
                 remove_written(dir, f)?;
             }
@@ -297,6 +314,8 @@ impl RunDir {
         let manifest =
             read_manifest(dir)?.ok_or_else(|| RunError::BadInput(format!("{}: manifest removed", dir.display())))?;
         check_kind(dir, &manifest, kind)?;
+        check_entries(dir, &manifest)?;
+        check_subdirs(dir, kind)?;
         // The temporary files of its own files (a killed write's leftovers, or links planted
         // under their names): removed as entries, never followed, before anything is written.
         for f in manifest.files.iter().map(String::as_str).chain([MANIFEST]) {
@@ -343,21 +362,31 @@ impl RunDir {
     /// The path of `rel`, recorded in the manifest before the file is created. A file of that
     /// name that this run did not write is never overwritten.
     pub fn claim(&mut self, rel: &str) -> Result<PathBuf, RunError> {
-        let path = self.path.join(rel);
+        self.claimable(rel)?;
         if !self.manifest.files.contains(rel) {
-            let tmp = self.path.join(format!("{rel}{TMP_SUFFIX}"));
-            let taken = [&path, &tmp].into_iter().find(|p| fs::symlink_metadata(p).is_ok());
-            if let Some(taken) = taken.or(through_symlink(&self.path, rel).then_some(&path)) {
-                return Err(RunError::BadInput(format!(
-                    "{} exists (or is reached through a symbolic link) and was not written by sloshsph in {}: it is left alone; move it away or choose another output directory",
-                    taken.display(),
-                    self.path.display()
-                )));
-            }
             self.manifest.files.insert(rel.to_string());
             self.save()?;
         }
-        Ok(path)
+        Ok(self.path.join(rel))
+    }
+
+    /// Whether `rel` may be claimed: the command wrote it, or nothing (not even a link or a
+    /// temporary file) stands under its name and it is not reached through a symbolic link.
+    pub fn claimable(&self, rel: &str) -> Result<(), RunError> {
+        if self.manifest.files.contains(rel) {
+            return Ok(());
+        }
+        let path = self.path.join(rel);
+        let tmp = self.path.join(format!("{rel}{TMP_SUFFIX}"));
+        let taken = [&path, &tmp].into_iter().find(|p| fs::symlink_metadata(p).is_ok());
+        match taken.or(through_symlink(&self.path, rel).then_some(&path)) {
+            Some(taken) => Err(RunError::BadInput(format!(
+                "{} exists (or is reached through a symbolic link) and was not written by sloshsph in {}: it is left alone; move it away or choose another output directory",
+                taken.display(),
+                self.path.display()
+            ))),
+            None => Ok(()),
+        }
     }
 
     /// Deletes a file the run wrote and no longer needs (the checkpoint of a completed run).
@@ -372,6 +401,37 @@ impl RunDir {
     fn save(&self) -> Result<(), RunError> {
         let text = serde_json::to_vec_pretty(&self.manifest).map_err(|e| RunError::Io(e.to_string()))?;
         write_atomic(&self.path.join(MANIFEST), &text).map_err(RunError::Io)
+    }
+}
+
+/// Refuses a subdirectory of `kind` that is a link or a file (exit 2), before anything is
+/// deleted or written.
+fn check_subdirs(dir: &Path, kind: Kind) -> Result<(), RunError> {
+    for sub in kind.subdirs() {
+        let path = dir.join(sub);
+        if fs::symlink_metadata(&path).is_ok_and(|m| !m.is_dir()) {
+            return Err(RunError::BadInput(format!(
+                "{} is not a directory (a symbolic link or a file): a command writes only inside its output directory; it is left alone",
+                path.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Refuses a directory where a file of the manifest should be (exit 2): it cannot be replaced
+/// by the command's file, so the write would fail midway.
+fn check_entries(dir: &Path, m: &Manifest) -> Result<(), RunError> {
+    let blocked = m.files.iter().filter(|f| f.as_str() != STAGING).find(|f| {
+        fs::symlink_metadata(dir.join(f)).is_ok_and(|md| md.is_dir())
+            || fs::symlink_metadata(dir.join(format!("{f}{TMP_SUFFIX}"))).is_ok_and(|md| md.is_dir())
+    });
+    match blocked {
+        Some(f) => Err(RunError::BadInput(format!(
+            "{}: a directory stands where {MANIFEST} lists the file {f}: it is left alone; remove it or choose another directory",
+            dir.display()
+        ))),
+        None => Ok(()),
     }
 }
 

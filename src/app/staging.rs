@@ -33,9 +33,16 @@ impl Staging {
         &self.path
     }
 
-    /// Moves every staged file into place in `owner`; returns their paths there.
+    /// Moves every staged file into place in `owner`; returns their paths there. Every target
+    /// is checked before the first is claimed: a refusal leaves `owner` as it was.
     pub fn publish(self, owner: &mut RunDir) -> Result<Vec<PathBuf>, RunError> {
-        let files = staged_files(&self.path)?;
+        let files = match staged_files(&self.path) {
+            Ok(f) => f,
+            Err(e) => return Err(self.discard(owner, e)),
+        };
+        if let Some(e) = files.iter().find_map(|rel| owner.claimable(rel).err()) {
+            return Err(self.discard(owner, e));
+        }
         let mut targets = Vec::with_capacity(files.len());
         for rel in &files {
             if let Some((sub, _)) = rel.split_once('/') {
@@ -49,6 +56,16 @@ impl Staging {
         }
         owner.remove(STAGING)?;
         Ok(targets)
+    }
+}
+
+impl Staging {
+    /// Gives the staging directory up after `why` stopped the command: the directory and its
+    /// manifest entry go, so that a refused command leaves `owner` as it found it. Returns `why`.
+    pub fn discard<E>(self, owner: &mut RunDir, why: E) -> E {
+        let _ = fs::remove_dir_all(&self.path);
+        let _ = owner.remove(STAGING);
+        why
     }
 }
 

@@ -93,3 +93,23 @@ impl fmt::Display for StepError {
 }
 
 impl std::error::Error for StepError {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A blow-up far outside the tank is said with a few digits, not as
+    /// "(-100000006789162338353152.0000, …)".
+    #[test]
+    fn positions_and_times_are_short() {
+        let e = StepError {
+            step: 438,
+            t: 0.438,
+            fault: Fault::OutsideGrid { id: 7, x: -1.0000000678e23, y: 3.5 },
+            acoustic_cfl: 1.0240001,
+            detail: None,
+        };
+        let m = e.to_string();
+        assert!(m.contains("at (-1e23, 3.5) m") && m.contains("t = 0.438 s") && m.contains("is 1.024;"), "{m}");
+    }
+}

@@ -359,7 +359,7 @@ fn a_short_3d_report_says_what_it_cannot_measure() {
     assert!(shaken.join("report/free_surface.png").is_file() && shaken.join("report/base_shear.png").is_file());
     assert!(md.contains("free_surface.png draws the surface along x, not in plan: The box is 1 column(s)"), "{md}");
     assert!(
-        stdout.contains("left out: the peaks table: the run ends at t = 0.40 s, before one forcing period"),
+        stdout.contains("left out: the peaks table: the run ends at t = 0.4 s, before one forcing period"),
         "{stdout}"
     );
     no_empty_table(&md);

@@ -67,6 +67,12 @@ fn read_row(dir: &Path, m: &Manifest, index: usize) -> Result<Row, String> {
     }
     let design = v.as_ref().and_then(|v| serde_json::from_value(v["design"].clone()).ok());
     let steps = v.as_ref().and_then(|v| v["steps_planned"].as_u64()).unwrap_or(0);
+    // The model curves run over the point's steps: they must be its case's.
+    if let Some(c) = &case
+        && steps != sloshsph_case::Resolved::of(c).steps
+    {
+        return Err(format!("{}: steps_planned {steps} is not its case's (was the file edited?)", path.display()));
+    }
     Ok(Row { index, state, case, steps, design })
 }
 
@@ -79,7 +85,9 @@ pub fn collect(dir: &Path) -> Result<Vec<PathBuf>, RunError> {
         (0..m.points.len()).map(|i| read_row(dir, &m, i)).collect::<Result<_, _>>().map_err(RunError::BadInput)?;
     let mut owner = owner_waiting(dir)?;
     let stage = Staging::new(&mut owner)?;
-    stage_files(&m, &rows, stage.path()).map_err(RunError::Io)?;
+    if let Err(e) = stage_files(&m, &rows, stage.path()) {
+        return Err(stage.discard(&mut owner, RunError::Io(e)));
+    }
     stage.publish(&mut owner)
 }
 

@@ -124,7 +124,8 @@ impl Sweep {
             .map_err(|e| SpecError(format!("{name}: cannot read the sweep file: {e}")))?;
         let spec: SweepFile = toml::from_str(&text).map_err(|e| {
             let line = e.span().map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
-            SpecError(format!("{name}{}: {}", line.map(|l| format!(":{l}")).unwrap_or_default(), e.message()))
+            let line = line.map(|l| format!(":{l}")).unwrap_or_default();
+            SpecError(format!("{name}{line}: {}", crate::numbers::excerpt_quoted(e.message())))
         })?;
         let base = path.parent().unwrap_or(Path::new("."));
         let case_file = absolute(&base.join(&spec.case));
@@ -280,6 +281,7 @@ impl Sweep {
                 match a.unit {
                     Some(Unit::Omega1) => {
                         let r = num.ok_or_else(|| {
+                            let v = crate::numbers::excerpt(&v.to_string());
                             self.axis_error(i, "values", format!("{v} is not a number (unit = \"omega1\")"))
                         })?;
                         Ok(AxisValue {
@@ -310,7 +312,7 @@ impl Sweep {
             return Err(self.axis_error(
                 i,
                 "pga",
-                format!("{p} is not allowed: a positive peak ground acceleration (m/s²)"),
+                format!("{} is not allowed: a positive peak ground acceleration (m/s²)", crate::numbers::short(p)),
             ));
         }
         let base = self.file.parent().unwrap_or(Path::new("."));
