@@ -105,7 +105,7 @@ mod tests {
         let e = StepError {
             step: 438,
             t: 0.438,
-            fault: Fault::OutsideGrid { id: 7, x: -1.0000000678e23, y: 3.5 },
+            fault: Fault::OutsideGrid { id: 7, x: -1.0e23, y: 3.5 },
             acoustic_cfl: 1.0240001,
             detail: None,
         };
