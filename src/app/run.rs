@@ -311,13 +311,17 @@ impl<'a> Run<'a> {
             None => Err("no step was computed".into()),
         };
         let out = self.opts.out_dir.display();
+        let first = match e {
+            RunError::Io(_) => "free space (or raise the file-size limit)",
+            _ => "move what is in the way",
+        };
         let how = match saved {
             Ok(step) => format!(
-                "{e}. The state of step {step} (t = {} s) is in checkpoint.bin: free space (or raise the file-size limit), then `sloshsph run --resume {out}` continues from it",
+                "{e}. The state of step {step} (t = {} s) is in checkpoint.bin: {first}, then `sloshsph run --resume {out}` continues from it",
                 sloshsph_case::numbers::short(self.loaded.resolved.time_of(step))
             ),
             Err(why) => format!(
-                "{e}. No checkpoint could be written ({why}): free space (or raise the file-size limit), then run the case again with `--out {out} --force`"
+                "{e}. No checkpoint could be written ({why}): {first}, then run the case again with `--out {out} --force`"
             ),
         };
         let summary = self.make_summary(Outcome::Failed(how.clone()), started);

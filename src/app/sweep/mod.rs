@@ -38,7 +38,23 @@ pub fn prepare(sweep_file: &Path, set: &[String], out: &Path) -> Result<Manifest
     crate::inputs::refuse_where_inputs_live(out, &[sweep.file.clone(), sweep.case_file.clone()])
         .map_err(|e| e.to_string())?;
     m.prepare(out)?;
+    check_layout(out)?;
     Ok(m)
+}
+
+/// The sweep directory's `runs/`, `logs/` and `slurm/` are real directories where they exist: a
+/// link there would put the points' runs, logs or job scripts outside it (refused, exit 2).
+pub fn check_layout(dir: &Path) -> Result<(), String> {
+    for sub in ["runs", "logs", "slurm"] {
+        let path = dir.join(sub);
+        if std::fs::symlink_metadata(&path).is_ok_and(|m| !m.is_dir()) {
+            return Err(format!(
+                "{} is not a directory (a symbolic link or a file): a sweep writes only inside its directory; it is left alone",
+                path.display()
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// How one point ended: the exit status `run-one` gives.
@@ -75,6 +91,7 @@ pub fn run_one(dir: &Path, index: usize, threads: usize, backend: BackendChoice)
         ))
     })?;
     let run_dir = m.run_dir(dir, index);
+    check_layout(dir).map_err(bad)?;
     // The point's own lock, held from before its state is read until its run ends: a second
     // run-one of the point (another sweep) waits its turn as busy (exit 5) instead of reading a
     // state that is about to change and starting the point over.
