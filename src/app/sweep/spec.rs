@@ -139,7 +139,8 @@ impl Sweep {
             .map_err(|e| SpecError(format!("{name}: cannot read the sweep file: {e}")))?;
         let spec: SweepFile = toml::from_str(&text).map_err(|e| {
             let line = e.span().map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
-            SpecError(format!("{name}{}: {}", line.map(|l| format!(":{l}")).unwrap_or_default(), e.message()))
+            let line = line.map(|l| format!(":{l}")).unwrap_or_default();
+            SpecError(format!("{name}{line}: {}", crate::numbers::excerpt_quoted(e.message())))
         })?;
         let base = path.parent().unwrap_or(Path::new("."));
         let case_file = absolute(&base.join(&spec.case));
@@ -258,8 +259,9 @@ impl Sweep {
         let mut parameters: Vec<(String, f64)> = combo.iter().flat_map(|v| v.parameters.clone()).collect();
         let labels: Vec<&str> = combo.iter().map(|v| v.label.as_str()).collect();
         let label = if labels.is_empty() { "base".to_string() } else { labels.join("_") };
+        let quoted = crate::numbers::excerpt(&label);
         let what =
-            |e: &dyn std::fmt::Display| SpecError(format!("{}: point {index} ({label}): {e}", self.file.display()));
+            |e: &dyn std::fmt::Display| SpecError(format!("{}: point {index} ({quoted}): {e}", self.file.display()));
         // ω₁ of this point's tank (its other overrides applied), for the axes given in ω₁.
         if combo.iter().any(|v| v.omega1.is_some()) {
             let set: Vec<String> = self.spec.set.iter().chain(&overrides).cloned().collect();
@@ -335,6 +337,7 @@ impl Sweep {
                 match a.unit {
                     Some(Unit::Omega1) => {
                         let r = num.ok_or_else(|| {
+                            let v = crate::numbers::excerpt(&v.to_string());
                             self.axis_error(i, "values", format!("{v} is not a number (unit = \"omega1\")"))
                         })?;
                         Ok(AxisValue {
@@ -365,7 +368,7 @@ impl Sweep {
             return Err(self.axis_error(
                 i,
                 "pga",
-                format!("{p} is not allowed: a positive peak ground acceleration (m/s²)"),
+                format!("{} is not allowed: a positive peak ground acceleration (m/s²)", crate::numbers::short(p)),
             ));
         }
         let base = self.file.parent().unwrap_or(Path::new("."));
