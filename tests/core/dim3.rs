@@ -171,3 +171,36 @@ fn steps_whose_probes_nobody_reads_change_nothing_else() {
     let sim = common::assert_unread_probes_change_nothing(|| Simulation::cpu(&c), 40, read);
     assert_walls_left_out!(sloshsph3d, sim);
 }
+
+/// The grid puts the tank's floor (and a box's x = 0 and z = 0 walls) on cell boundaries: no
+/// cell along those faces holds both wall and fluid particles, so the pair loops' lane blocks
+/// there are all-fluid or all-wall (docs/performance.md, "3-D: the grid on the floor"). Checked
+/// for the lab cylinder (3 wall layers, a margin of 7 dx rounded up to 4 cells of h = 2 dx) and
+/// the extruded paper tank.
+#[test]
+fn the_floor_and_the_low_walls_lie_on_cell_boundaries() {
+    use sloshsph3d::setup::{Setup, grid};
+    use sloshsph3d::shared::params::KIND_FLUID;
+    for (c, axes) in [(case(CYLINDER, &[]), vec![1]), (case(BOX, &[]), vec![0, 1, 2])] {
+        let r = Resolved::of(&c);
+        let g = grid(&c, &r, (sloshsph3d::schemes::delta_sph::SCHEME.walk_reach)(c.h_over_dx()));
+        let s = Setup::of(&c, &r);
+        for axis in axes {
+            let cell_of = |x: f32| ((x - g.origin[axis]) / g.cell).floor() as i64;
+            let (mut wall_below, mut fluid_lowest) = (i64::MIN, i64::MAX);
+            for (p, &k) in s.pos.iter().zip(&s.kind) {
+                let x = p.to_array()[axis];
+                if k == KIND_FLUID {
+                    fluid_lowest = fluid_lowest.min(cell_of(x));
+                } else if x < 0.0 {
+                    wall_below = wall_below.max(cell_of(x));
+                }
+            }
+            assert!(
+                wall_below < fluid_lowest,
+                "{} axis {axis}: the wall below 0 reaches cell {wall_below}, the fluid starts in cell {fluid_lowest}",
+                c.name
+            );
+        }
+    }
+}

@@ -117,17 +117,30 @@ fn hydrostatic_density((case, r): (&Case, &Resolved), pos: &[Vector], kind: &[u3
 pub fn grid(case: &Case, r: &Resolved, reach: u32) -> GridGeometry {
     let support = 2.0 * r.h;
     let outer = case.wall_layers() as f64 * case.particles.spacing;
+    let margin = aligned_margin(outer + support, support / reach as f64);
     let top = match case.tank.top {
         Top::Roof => case.tank.height + outer + support,
         Top::Open => 2.0 * case.tank.height + outer + support,
     };
-    let lo = [-outer - support; DIM];
+    let lo = [-margin; DIM];
     let mut hi = [case.tank.width + outer + support; DIM];
     hi[1] = top;
     if DIM == 3 {
         hi[DIM - 1] = case.tank.depth_z() + outer + support;
     }
     GridGeometry::reaching(lo, hi, support, reach)
+}
+
+/// The grid's margin below the tank's inner faces: at least `reach_out` (the walls and one
+/// support), rounded up to whole cells of `cell` so that the floor (and the x = 0 and z = 0
+/// walls) fall on cell boundaries. Cells then hold wall or fluid particles, not both, along
+/// those faces, and the lane blocks of the pair loops stay all-fluid or all-wall there (a
+/// mixed block walks its wall lanes for nothing). A margin that is already whole cells (within
+/// rounding) is kept as it is; so is every 2-D margin (the δ-SPH ones are whole cells already, and
+/// the paper scheme's outputs stay those it has always given).
+fn aligned_margin(reach_out: f64, cell: f64) -> f64 {
+    let cells = reach_out / cell;
+    if DIM == 2 || (cells - cells.round()).abs() < 1e-6 { reach_out } else { cells.ceil() * cell }
 }
 
 #[cfg(all(test, feature = "dim2"))]
