@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""The adversarial pass of docs/reliability.md ("Adversarial pass"), over every sloshsph
-subcommand: hand-edited run, comparison, study and sweep directories (rows reordered, values
+"""The adversarial pass over every sloshsph subcommand, against the rules of
+docs/reliability.md ("Rules every command obeys"): hand-edited run, comparison, study and sweep directories (rows reordered, values
 and JSON fields replaced, files truncated, replaced by FIFOs, directories, links to files
 outside or dangling links), mutated case and sweep files, random --set values and arguments.
 

@@ -6,10 +6,10 @@
 //! Module map (docs/design.md): `cli` (the command line) → `run` (a case from start to end),
 //! `run_dir` (who owns the output directory), `resume` and `checkpoint` (continuing a run),
 //! `output` and `vtk` (the files), `measures` (wall pressures, wave heights and slopes from
-//! the raw probes); `report`, `report3d`, `compare`, `plot` (figures and tables; `numbers`
-//! prints their values, `written` is what a report hands back with what it left out), `theory`
-//! (Housner, linear potential flow, the cylinder, the two-mass model), `design` (design
-//! quantities); `sweep` (many runs), `study` (spacing), `bench`, `check`; `exit` (codes).
+//! the raw probes); `report` (2-D and 3-D tanks, the dam break), `compare`, `plot` (figures
+//! and tables; `numbers` prints their values, `written` is what a report hands back with what
+//! it left out), `theory` (Housner, linear potential flow, the cylinder, the two-mass model),
+//! `design` (design quantities); `sweep` (many runs), `study` (spacing), `bench`, `check`; `exit` (codes).
 //! The rules every command obeys (docs/reliability.md): `console` (printing that cannot fail),
 //! `exclusive` (no write through a link), `run_dir` and `staging` (who owns an output
 //! directory), `threads` (the `--threads` rule), `auto_note` (what `auto` says); the bounded

@@ -1,6 +1,6 @@
 //! Run outputs: `timeseries.csv`, `wall_pressure.csv`, `particles/NNNNNN.csv`, `summary.json`
-//! (README, "Outputs"). Rows are flushed as they are written, so a run that stops early keeps
-//! everything recorded up to then.
+//! (docs/outputs.md, "The files of a run"). Rows are flushed as they are written, so a run that
+//! stops early keeps everything recorded up to then.
 
 use serde::Serialize;
 use std::fs::File;

@@ -1,4 +1,4 @@
-//! `sloshsph run`: a case from start to end with every output of the README.
+//! `sloshsph run`: a case from start to end with every output of docs/outputs.md.
 
 use crate::exit::RunError;
 use crate::measures::{Columns, TimeWindow};

@@ -1,4 +1,4 @@
-//! What `--resume` accepts (docs/reliability.md, "What --resume accepts"): a refused resume
+//! What `--resume` accepts (docs/reliability.md, "Checkpoints and resume"): a refused resume
 //! exits with 2 and changes no file.
 
 use crate::reliability_util::*;

@@ -51,7 +51,7 @@ pub fn on_gpu_thread<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) 
     }
 }
 
-/// The backends of the adapters wgpu sees (Vulkan and GL, as `src/engine/gpu/context.rs` asks for).
+/// The backends of the adapters wgpu sees (Vulkan and GL, as `src/core/engine/gpu/context.rs` asks for).
 fn backends() -> Vec<wgpu::Backend> {
     on_gpu_thread(|| {
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();

@@ -1,5 +1,5 @@
 //! The GPU passes of the 3-D build against their CPU twins on a software adapter, bit for bit
-//! (as tests/gpu_twin.rs does for the 2-D build, with the same shared tests): each dispatch of the
+//! (as tests/core/gpu_twin.rs does for the 2-D build, with the same shared tests): each dispatch of the
 //! δ-SPH recording on random 3-D input, batches against op by op, and short runs of the 3-D
 //! cases.
 

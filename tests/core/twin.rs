@@ -241,7 +241,7 @@ fn each_dispatch_matches_its_cpu_twin_on_random_input() {
             let (p, state, inputs) = random_particles(n, seed, scheme, reach);
             let start = Start { scheme, params: p, state: &state, inputs: &inputs, steps: 0 };
             let mut gpu = GpuEngine::new(device(), &start, 8, wg);
-            // The twins as the shaders walk (the listed fast path is checked in tests/determinism.rs).
+            // The twins as the shaders walk (the listed fast path is checked in tests/core/determinism.rs).
             let mut cpu = CpuEngine::new(&start);
             cpu.mode = CpuMode::Twin;
             for (k, b) in [[0.3f32, -9.8], [0.1, -9.8], [-0.2, -9.8], [0.0, -9.8], [0.4, -9.8]].iter().enumerate() {
