@@ -1,8 +1,8 @@
-//! What the README and docs/outputs.md tell a user matches what the program does: the columns of
-//! every output file, every command-line flag, and the warnings `run` and `check` give.
+//! What docs/outputs.md and docs/commands.md tell a user matches what the program does: the
+//! columns of every output file, every command-line flag, and the warnings `run` and `check` give.
 
 use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 fn sloshsph() -> Command {
@@ -28,11 +28,11 @@ fn header(path: &Path) -> BTreeSet<String> {
     text.lines().next().unwrap().split(',').map(str::to_string).collect()
 }
 
-/// The README's bullet for `file` in its "Outputs" section, up to the next bullet.
-fn readme_bullet<'a>(readme: &'a str, file: &str) -> &'a str {
-    let outputs = &readme[readme.find("## Outputs").expect("README has an Outputs section")..];
-    let start = outputs.find(&format!("- `{file}`")).unwrap_or_else(|| panic!("README: no bullet for {file}"));
-    let rest = &outputs[start + 2..];
+/// docs/outputs.md's bullet for `file` in its "The files of a run" section, up to the next bullet.
+fn files_bullet<'a>(md: &'a str, file: &str) -> &'a str {
+    let files = &md[md.find("## The files of a run").expect("docs/outputs.md has a The files of a run section")..];
+    let start = files.find(&format!("- `{file}`")).unwrap_or_else(|| panic!("docs/outputs.md: no bullet for {file}"));
+    let rest = &files[start + 2..];
     &rest[..rest.find("\n- ").unwrap_or(rest.len())]
 }
 
@@ -44,7 +44,7 @@ fn outputs_md_row<'a>(md: &'a str, file: &str) -> &'a str {
 }
 
 #[test]
-fn readme_and_outputs_md_list_the_columns_a_run_writes() {
+fn outputs_md_lists_the_columns_a_run_writes() {
     let dir = sloshsph::tempdir::tempdir().unwrap();
     let out = dir.path().join("run");
     let st = sloshsph()
@@ -54,7 +54,7 @@ fn readme_and_outputs_md_list_the_columns_a_run_writes() {
         .status()
         .unwrap();
     assert!(st.success());
-    let (readme, outputs) = (read("README.md"), read("docs/outputs.md"));
+    let outputs = read("docs/outputs.md");
     for (file, written) in [
         ("timeseries.csv", out.join("timeseries.csv")),
         ("wall_pressure.csv", out.join("wall_pressure.csv")),
@@ -62,9 +62,9 @@ fn readme_and_outputs_md_list_the_columns_a_run_writes() {
         ("particles/NNNNNN.csv", out.join("particles/000010.csv")),
     ] {
         let columns = header(&written);
-        let in_readme: BTreeSet<String> =
-            backticked(readme_bullet(&readme, file)).intersection(&columns).cloned().collect();
-        assert_eq!(in_readme, columns, "README's {file} bullet against the columns a run writes");
+        let in_bullet: BTreeSet<String> =
+            backticked(files_bullet(&outputs, file)).intersection(&columns).cloned().collect();
+        assert_eq!(in_bullet, columns, "docs/outputs.md's {file} bullet against the columns a run writes");
         let listed = backticked(outputs_md_row(&outputs, file));
         assert_eq!(listed, columns, "docs/outputs.md's {file} row against the columns a run writes");
     }
@@ -119,14 +119,14 @@ fn flags(args: &[&str]) -> BTreeSet<String> {
 }
 
 #[test]
-fn readme_names_every_command_line_flag() {
-    let readme = read("README.md");
-    let usage = &readme[readme.find("## Running cases").expect("README has a Running cases section")..];
+fn commands_md_names_every_command_line_flag() {
+    let commands = read("docs/commands.md");
+    let usage = &commands[commands.find("## Synopsis").expect("docs/commands.md has a Synopsis section")..];
     let run = flags(&["run"]);
     assert!(run.contains("--workgroup") && run.len() >= 10, "the help was read: {run:?}");
     for sub in [&["run"][..], &["check"], &["report"], &["adapters"], &["study", "spacing"], &["bench"]] {
         for flag in flags(sub) {
-            assert!(usage.contains(&flag), "README's Running cases does not name `{} {flag}`", sub.join(" "));
+            assert!(usage.contains(&flag), "docs/commands.md does not name `{} {flag}`", sub.join(" "));
         }
     }
     // The sweep commands' flags are in docs/sweeps.md.
@@ -223,35 +223,4 @@ fn check_is_quiet_on_the_shipped_cases_and_says_why_when_at_risk() {
     let o = sloshsph().args(["check", "cases/ono2007-sloshing.toml", "--set", "time.dt=2.0e-3"]).output().unwrap();
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(out.contains("warning") && out.contains("c₀·dt/h = 2.04") && out.contains("\"clamp\""), "{out}");
-}
-
-/// Every file or folder of the repository that the README and docs/ name (`src/…`, `tests/…`,
-/// `shaders/…`, `crates/…`, `cases/…`, `docs/…`, `scripts/…`) exists: the docs cite the
-/// repository, and stay true when files move.
-#[test]
-fn the_files_the_docs_name_exist() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mut docs: Vec<PathBuf> = vec![root.join("README.md")];
-    docs.extend(
-        std::fs::read_dir(root.join("docs"))
-            .unwrap()
-            .map(|e| e.unwrap().path())
-            .filter(|p| p.extension().is_some_and(|x| x == "md")),
-    );
-    let mut missing = Vec::new();
-    for doc in docs {
-        let text = std::fs::read_to_string(&doc).unwrap();
-        for word in text.split(|c: char| c.is_whitespace() || "`()[],;\"'|*".contains(c)) {
-            let word = word.trim_end_matches(['.', ':']);
-            let top = ["src/", "tests/", "shaders/", "crates/", "cases/", "docs/", "scripts/"];
-            // Paths with placeholders or globs (`<name>`, `NNNNNN`, `*`) name a pattern, not a file.
-            if !top.iter().any(|t| word.starts_with(t)) || word.contains(['<', '{', '*']) || word.contains("NNNN") {
-                continue;
-            }
-            if !root.join(word).exists() {
-                missing.push(format!("{}: {word}", doc.display()));
-            }
-        }
-    }
-    assert!(missing.is_empty(), "the docs name files that do not exist:\n{}", missing.join("\n"));
 }

@@ -1,6 +1,6 @@
-//! The application's tests, in one test binary: the command line, the docs against behaviour,
-//! reports, resume, sweeps, VTK, and the reliability suite (bad input, checkpoints, signals,
-//! full disks, `--force`), most of them through the built binary.
+//! The application's tests, in one test binary: the command line, the README and the docs against
+//! behaviour (and every path they name), reports, resume, sweeps, VTK, and the reliability suite
+//! (bad input, checkpoints, signals, full disks, `--force`), most of them through the built binary.
 
 #[path = "../common/mod.rs"]
 mod common;
@@ -10,6 +10,7 @@ mod adversarial;
 mod cli;
 mod docs;
 mod imports;
+mod readme;
 mod reliability_checkpoint;
 mod reliability_force;
 mod reliability_input;

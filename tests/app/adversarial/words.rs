@@ -85,19 +85,19 @@ fn auto_note(dir: &Path, out: &str, env: &[(&str, &str)]) -> String {
     text(&o).lines().find(|l| l.starts_with("auto:")).unwrap_or_default().to_string()
 }
 
-/// The README's example `auto` lines are those a run prints, with and without a Vulkan driver
+/// docs/gpu.md's example `auto` lines are those a run prints, with and without a Vulkan driver
 /// (on a machine without a hardware GPU).
 #[test]
-fn the_readme_shows_the_auto_note_as_printed() {
+fn the_gpu_doc_shows_the_auto_note_as_printed() {
     let d = sloshsph::tempdir::tempdir().unwrap();
-    let readme = without_versions(&std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap());
+    let doc = without_versions(&std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/gpu.md")).unwrap());
     let no_vk = [("VK_ICD_FILENAMES", "/nonexistent.json"), ("VK_DRIVER_FILES", "/nonexistent.json")];
     for (out, env) in [("a", &[][..]), ("b", &no_vk[..])] {
         let note = auto_note(d.path(), out, env);
         if note.contains("a hardware GPU is present") {
             continue;
         }
-        assert!(readme.contains(&without_versions(&note)), "README does not show the line printed here: {note}");
+        assert!(doc.contains(&without_versions(&note)), "docs/gpu.md does not show the line printed here: {note}");
     }
 }
 
