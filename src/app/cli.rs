@@ -10,11 +10,27 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::{Arc, Mutex};
 
+/// One example a command, in the order of `Command` (the order a newcomer uses them).
+const EXAMPLES: &str = "\
+Examples, one a command, in the order a newcomer uses them:
+  sloshsph run cases/ono2007-sloshing.toml
+  sloshsph report runs/ono2007-sloshing
+  sloshsph compare runs/ono2007-sloshing runs/paper-tank-delta-sph
+  sloshsph study spacing cases/ono2007-sloshing.toml --factors 1,2,4
+  sloshsph sweep cases/sweeps/paper-frequency-response.toml
+  sloshsph check cases/cylinder-lab.toml
+  sloshsph bench --backend cpu --factors 1,2,4
+  sloshsph adapters
+
+The run writes runs/ono2007-sloshing/, its report runs/ono2007-sloshing/report/report.md.
+Every command and option: docs/commands.md, or `sloshsph COMMAND --help`.";
+
 #[derive(Parser)]
 #[command(
     name = "sloshsph",
     version,
-    about = "SPH sloshing in liquid-storage tanks, with wall loads against Housner (1957)"
+    about = "SPH sloshing in liquid-storage tanks, with wall loads against Housner (1957)",
+    after_help = EXAMPLES
 )]
 struct Cli {
     #[command(subcommand)]
@@ -87,19 +103,11 @@ enum BenchWhich {
     Both,
 }
 
+// The commands, in the order `--help` lists them: the order a newcomer uses them (`EXAMPLES`).
 #[derive(Subcommand)]
 enum Command {
     /// Run a case file and write its outputs.
     Run(RunArgs),
-    /// List the adapters wgpu sees, with backend and device type.
-    Adapters,
-    /// Validate a case without running it and print what a run would do.
-    Check(CheckArgs),
-    /// Studies: `study spacing CASE --factors 1,2,4`.
-    Study {
-        #[command(subcommand)]
-        study: Study,
-    },
     /// Write RUN_DIR/report/: the paper's figures and a table of numbers from a finished run;
     /// what the run cannot give is listed with the reason.
     Report {
@@ -120,11 +128,20 @@ enum Command {
         #[arg(long)]
         force: bool,
     },
+    /// Studies: `study spacing CASE --factors 1,2,4`.
+    Study {
+        #[command(subcommand)]
+        study: Study,
+    },
     /// Sweeps: `sweep SWEEP.toml` runs every point (locally or as a Slurm job array);
     /// `sweep run-one`, `sweep status`, `sweep collect` (docs/sweeps.md).
     Sweep(crate::sweep::cli::SweepArgs),
+    /// Validate a case without running it and print what a run would do.
+    Check(CheckArgs),
     /// Particle-steps per second of each backend on the paper's tank refined by factors k.
     Bench(BenchArgs),
+    /// List the adapters wgpu sees, with backend and device type.
+    Adapters,
 }
 
 #[derive(clap::Args)]
