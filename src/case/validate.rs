@@ -411,7 +411,10 @@ impl Case {
         if let Some(start) = e.start
             && !(start.is_finite() && start >= 0.0)
         {
-            return err(&format!("{prefix}.start"), format!("{} is not allowed: must be a finite time ≥ 0 s", short(start)));
+            return err(
+                &format!("{prefix}.start"),
+                format!("{} is not allowed: must be a finite time ≥ 0 s", short(start)),
+            );
         }
         match e.kind {
             // Amplitude and frequency may stay in the file: `--set excitation.kind=none` then
