@@ -10,6 +10,7 @@ mod adversarial;
 mod cli;
 mod docs;
 mod imports;
+mod paths;
 mod readme;
 mod reliability_checkpoint;
 mod reliability_force;

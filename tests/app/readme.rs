@@ -61,8 +61,8 @@ fn the_readme_lists_every_case_and_only_cases_that_exist() {
 fn help_lists_the_commands_in_the_order_a_newcomer_uses_them_with_an_example_each() {
     let o = Command::new(env!("CARGO_BIN_EXE_sloshsph")).arg("--help").output().unwrap();
     assert!(o.status.success());
-    let help = String::from_utf8_lossy(&o.stdout).into_owned();
-    let listed: Vec<&str> = section(&format!("\n{help}"), "Commands:")
+    let help = format!("\n{}", String::from_utf8_lossy(&o.stdout));
+    let listed: Vec<&str> = section(&help, "Commands:")
         .lines()
         .take_while(|l| l.starts_with("  "))
         .filter_map(|l| l.split_whitespace().next())
