@@ -564,7 +564,7 @@ impl Excitation {
 impl Case {
     /// The wall layers: the case's, or by default in 3-D the layers the support reaches
     /// (`support_layers`), in 2-D one more, ⌈2h/dx⌉ (the margin the 2-D results were validated
-    /// with; in 3-D the outer layer is a sixth to a third of the particles and changed no result
+    /// with; in 3-D the outer layer is 8–20 % of the particles and changed no result
     /// by more than 0.013 %: docs/validation.md, "3-D: the wall layers the support reaches").
     pub fn wall_layers(&self) -> u32 {
         let margin = u32::from(self.tank.shape.dim() == 2);
