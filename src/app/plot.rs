@@ -272,17 +272,29 @@ fn with_note<'a>(
 
 type Chart<'a, 'b> = ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
+/// How the x axis is ticked: a continuous quantity, or a count (forcing periods 1, 2, …) whose
+/// ticks are whole numbers only.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum XAxis {
+    Continuous,
+    Count,
+}
+
 /// The grid and the axis names of a figure, ticks labelled by `tick_label` for axis spans `span`.
-fn draw_mesh(chart: &mut Chart, fig: &Figure, span: (f64, f64)) -> Result<(), String> {
-    let (fx, fy) = (|v: &f64| tick_label(*v, span.0), |v: &f64| tick_label(*v, span.1));
-    chart
-        .configure_mesh()
-        .x_desc(fig.xlabel)
-        .y_desc(fig.ylabel)
-        .x_label_formatter(&fx)
-        .y_label_formatter(&fy)
-        .draw()
-        .map_err(|e| e.to_string())
+fn draw_mesh(chart: &mut Chart, fig: &Figure, span: (f64, f64), x: XAxis) -> Result<(), String> {
+    let fy = |v: &f64| tick_label(*v, span.1);
+    let fx = |v: &f64| match x {
+        XAxis::Continuous => tick_label(*v, span.0),
+        XAxis::Count if (v - v.round()).abs() < 1e-9 => format!("{}", v.round()),
+        XAxis::Count => String::new(),
+    };
+    let mut mesh = chart.configure_mesh();
+    mesh.x_desc(fig.xlabel).y_desc(fig.ylabel).x_label_formatter(&fx).y_label_formatter(&fy);
+    if x == XAxis::Count {
+        // One tick per whole number in the frame, no minor lines between them.
+        mesh.x_labels(span.0.ceil() as usize + 1).x_max_light_lines(0);
+    }
+    mesh.draw().map_err(|e| e.to_string())
 }
 
 /// The y range of `series` fitted to the points with x ≥ `from`, padded.
@@ -310,7 +322,17 @@ fn entry_of(s: &Line) -> LegendEntry {
 fn line_chart<'a, 'b>(
     area: &'a DrawingArea<BitMapBackend<'b>, Shift>,
     fig: &Figure,
+    frame: (f64, f64, f64, f64),
+) -> Result<Chart<'a, 'b>, String> {
+    chart_on(area, fig, frame, XAxis::Continuous)
+}
+
+/// The chart of a figure over `area`, spanning `(x0, x1, y0, y1)`, its x axis ticked as `x`.
+fn chart_on<'a, 'b>(
+    area: &'a DrawingArea<BitMapBackend<'b>, Shift>,
+    fig: &Figure,
     (x0, x1, y0, y1): (f64, f64, f64, f64),
+    x: XAxis,
 ) -> Result<Chart<'a, 'b>, String> {
     let mut chart = ChartBuilder::on(area)
         .caption(fig.title, ("sans-serif", 22))
@@ -319,7 +341,7 @@ fn line_chart<'a, 'b>(
         .y_label_area_size(78)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(|e| e.to_string())?;
-    draw_mesh(&mut chart, fig, (x1 - x0, y1 - y0))?;
+    draw_mesh(&mut chart, fig, (x1 - x0, y1 - y0), x)?;
     Ok(chart)
 }
 
@@ -379,7 +401,7 @@ pub fn marked_lines_with_band(fig: &Figure, band: &Band, series: &[Line]) -> Res
     let mut legend = vec![LegendEntry { label: band.label.to_string(), color: band.color, mark: Mark::Fill }];
     legend.extend(series.iter().filter(|s| s.points.iter().any(|p| p.1.is_finite())).map(entry_of));
     let area = with_legend(&area, &legend)?;
-    let mut chart = line_chart(&area, fig, frame)?;
+    let mut chart = chart_on(&area, fig, frame, XAxis::Count)?;
     let finite = |p: &(f64, f64, f64)| p.1.is_finite() && p.2.is_finite();
     for run in band.points.split(|p| !finite(p)).filter(|r| !r.is_empty()) {
         let mut outline: Vec<(f64, f64)> = run.iter().map(|p| (p.0, p.2)).collect();
@@ -417,7 +439,7 @@ pub fn scatter_one_to_one(fig: &Figure, pts: &[(f64, f64)]) -> Result<(), String
         .y_label_area_size(70)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(|e| e.to_string())?;
-    draw_mesh(&mut chart, fig, (x1 - x0, y1 - y0))?;
+    draw_mesh(&mut chart, fig, (x1 - x0, y1 - y0), XAxis::Continuous)?;
     let (a, b) = (x0.max(y0), x1.min(y1));
     if a < b {
         chart.draw_series(LineSeries::new(vec![(a, a), (b, b)], BLACK.stroke_width(1))).map_err(|e| e.to_string())?;
@@ -518,7 +540,7 @@ pub fn field(fig: &Figure, fluid: &[(f64, f64, f64)], walls: &[(f64, f64)], scal
         .y_label_area_size(56)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(|e| e.to_string())?;
-    draw_mesh(&mut chart, fig, (x1 - x0, y1 - y0))?;
+    draw_mesh(&mut chart, fig, (x1 - x0, y1 - y0), XAxis::Continuous)?;
     chart
         .draw_series(walls.iter().map(|&p| Circle::new(p, 2, RGBColor(160, 160, 160).filled())))
         .map_err(|e| e.to_string())?;
