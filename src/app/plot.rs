@@ -272,27 +272,32 @@ fn with_note<'a>(
 
 type Chart<'a, 'b> = ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
-/// How the x axis is ticked: a continuous quantity, or a count (forcing periods 1, 2, …) whose
-/// ticks are whole numbers only.
-#[derive(Clone, Copy, PartialEq, Eq)]
+/// How the x axis is ticked: a continuous quantity, or a count (forcing periods 1, 2, …) from
+/// `first` to `last`, labelled with whole numbers in that range only.
+#[derive(Clone, Copy, PartialEq)]
 enum XAxis {
     Continuous,
-    Count,
+    Count { first: f64, last: f64 },
 }
+
+/// Tick labels a count axis asks for at most (plotters then steps by 1, 2, 5, …).
+const MAX_COUNT_TICKS: usize = 12;
 
 /// The grid and the axis names of a figure, ticks labelled by `tick_label` for axis spans `span`.
 fn draw_mesh(chart: &mut Chart, fig: &Figure, span: (f64, f64), x: XAxis) -> Result<(), String> {
     let fy = |v: &f64| tick_label(*v, span.1);
     let fx = |v: &f64| match x {
         XAxis::Continuous => tick_label(*v, span.0),
-        XAxis::Count if (v - v.round()).abs() < 1e-9 => format!("{}", v.round()),
-        XAxis::Count => String::new(),
+        XAxis::Count { first, last } if (v - v.round()).abs() < 1e-9 && *v >= first && *v <= last => {
+            format!("{}", v.round())
+        }
+        XAxis::Count { .. } => String::new(),
     };
     let mut mesh = chart.configure_mesh();
     mesh.x_desc(fig.xlabel).y_desc(fig.ylabel).x_label_formatter(&fx).y_label_formatter(&fy);
-    if x == XAxis::Count {
-        // One tick per whole number in the frame, no minor lines between them.
-        mesh.x_labels(span.0.ceil() as usize + 1).x_max_light_lines(0);
+    if let XAxis::Count { first, last } = x {
+        let whole = (last - first).round().max(0.0) as usize + 1;
+        mesh.x_labels(whole.clamp(2, MAX_COUNT_TICKS)).x_max_light_lines(0);
     }
     mesh.draw().map_err(|e| e.to_string())
 }
@@ -401,7 +406,9 @@ pub fn marked_lines_with_band(fig: &Figure, band: &Band, series: &[Line]) -> Res
     let mut legend = vec![LegendEntry { label: band.label.to_string(), color: band.color, mark: Mark::Fill }];
     legend.extend(series.iter().filter(|s| s.points.iter().any(|p| p.1.is_finite())).map(entry_of));
     let area = with_legend(&area, &legend)?;
-    let mut chart = chart_on(&area, fig, frame, XAxis::Count)?;
+    let xs = series.iter().flat_map(|s| s.points.iter()).filter(|p| p.1.is_finite()).map(|p| p.0);
+    let (first, last) = xs.fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(x), b.max(x)));
+    let mut chart = chart_on(&area, fig, frame, XAxis::Count { first: first.ceil(), last: last.floor() })?;
     let finite = |p: &(f64, f64, f64)| p.1.is_finite() && p.2.is_finite();
     for run in band.points.split(|p| !finite(p)).filter(|r| !r.is_empty()) {
         let mut outline: Vec<(f64, f64)> = run.iter().map(|p| (p.0, p.2)).collect();

@@ -220,3 +220,24 @@ fn factors_out_of_order_are_refused_naming_the_factor() {
     assert!(stderr(&o).contains("factor 2 follows 4"), "{}", stderr(&o));
     assert!(!out.exists());
 }
+
+/// A level directory that is a link (here to another run) is refused with exit 2, also with
+/// `--force`, and the run it points at is left as it was: a study writes, and deletes, only
+/// inside its own directory.
+#[test]
+fn a_linked_level_directory_is_refused_and_its_target_left_alone() {
+    let d = sloshsph::tempdir::tempdir().unwrap();
+    let sets = ["particles.spacing=0.05", "time.settling=0.05", "time.end=0.1", "output.snapshot_interval=0"];
+    let (st, elsewhere) = (d.path().join("st"), d.path().join("elsewhere"));
+    let o = run(&["study", "spacing", PAPER, "--factors", "1", "--quiet"], &st, &sets);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = run(&["run", PAPER, "--quiet"], &elsewhere, &sets);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let before = std::fs::read(elsewhere.join("summary.json")).unwrap();
+    std::fs::remove_dir_all(st.join("k1")).unwrap();
+    std::os::unix::fs::symlink(&elsewhere, st.join("k1")).unwrap();
+    let o = run(&["study", "spacing", PAPER, "--factors", "1", "--quiet", "--force"], &st, &sets);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("is not a directory (a symbolic link"), "{}", stderr(&o));
+    assert_eq!(std::fs::read(elsewhere.join("summary.json")).unwrap(), before, "the linked run was changed");
+}

@@ -133,7 +133,8 @@ pub fn grid(case: &Case, r: &Resolved, reach: u32) -> GridGeometry {
 
 /// The grid's margin below the tank's inner faces: at least `reach_out` (the walls and one
 /// support), rounded up to whole cells of `cell` so that the floor (and the x = 0 and z = 0
-/// walls) fall on cell boundaries. Cells then hold wall or fluid particles, not both, along
+/// walls) fall on cell boundaries (to the grid's 10⁻⁴ widening of its cells: a few 10⁻⁴ of a
+/// cell, where the nearest particles lie half a spacing away). Cells then hold wall or fluid particles, not both, along
 /// those faces, and the lane blocks of the pair loops stay all-fluid or all-wall there (a
 /// mixed block walks its wall lanes for nothing). A margin that is already whole cells (within
 /// rounding) is kept as it is; so is every 2-D margin (the δ-SPH ones are whole cells already, and
