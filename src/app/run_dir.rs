@@ -277,17 +277,11 @@ impl RunDir {
     /// directory, never a symbolic link (a command writes only inside its output directory).
     pub fn subdir(&self, sub: &str) -> Result<PathBuf, RunError> {
         let path = self.path.join(sub);
-        match fs::symlink_metadata(&path) {
-            Ok(m) if m.is_dir() => Ok(path),
-            Ok(_) => Err(RunError::BadInput(format!(
-                "{} is not a directory (a symbolic link or a file): a command writes only inside its output directory; it is left alone",
-                path.display()
-            ))),
-            Err(_) => {
-                fs::create_dir(&path).map_err(|e| RunError::Io(format!("cannot create {}: {e}", path.display())))?;
-                Ok(path)
-            }
+        refuse_non_directory(&path).map_err(RunError::BadInput)?;
+        if !path.exists() {
+            fs::create_dir(&path).map_err(|e| RunError::Io(format!("cannot create {}: {e}", path.display())))?;
         }
+        Ok(path)
     }
 
     /// The directory of an earlier run, to continue it (`--resume`) or add its report:
@@ -414,13 +408,19 @@ impl RunDir {
 /// deleted or written.
 fn check_subdirs(dir: &Path, kind: Kind) -> Result<(), RunError> {
     for sub in kind.subdirs() {
-        let path = dir.join(sub);
-        if fs::symlink_metadata(&path).is_ok_and(|m| !m.is_dir()) {
-            return Err(RunError::BadInput(format!(
-                "{} is not a directory (a symbolic link or a file): a command writes only inside its output directory; it is left alone",
-                path.display()
-            )));
-        }
+        refuse_non_directory(&dir.join(sub)).map_err(RunError::BadInput)?;
+    }
+    Ok(())
+}
+
+/// Refuses `path` where it exists and is not a real directory (a symbolic link or a file): a
+/// command writes, and deletes, only inside its output directory. A missing path is fine.
+pub fn refuse_non_directory(path: &Path) -> Result<(), String> {
+    if fs::symlink_metadata(path).is_ok_and(|m| !m.is_dir()) {
+        return Err(format!(
+            "{} is not a directory (a symbolic link or a file): a command writes only inside its output directory; it is left alone",
+            path.display()
+        ));
     }
     Ok(())
 }

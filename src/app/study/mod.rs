@@ -136,12 +136,7 @@ fn run_level(
     let dir = opts.out.join(&planned.dir);
     // A level's directory is a real one inside the study's: through a link the level would
     // write (and with --force delete) a run the study did not make.
-    if std::fs::symlink_metadata(&dir).is_ok_and(|m| !m.is_dir()) {
-        return Err(RunError::BadInput(format!(
-            "{} is not a directory (a symbolic link or a file): a study writes only inside its directory; it is left alone",
-            dir.display()
-        )));
-    }
+    crate::run_dir::refuse_non_directory(&dir).map_err(RunError::BadInput)?;
     let state = if opts.resume { level_state(&dir, level)? } else { LevelState::Fresh };
     let mut rec = planned.clone();
     if !opts.quiet {

@@ -46,13 +46,7 @@ pub fn prepare(sweep_file: &Path, set: &[String], out: &Path) -> Result<Manifest
 /// link there would put the points' runs, logs or job scripts outside it (refused, exit 2).
 pub fn check_layout(dir: &Path) -> Result<(), String> {
     for sub in ["runs", "logs", "slurm"] {
-        let path = dir.join(sub);
-        if std::fs::symlink_metadata(&path).is_ok_and(|m| !m.is_dir()) {
-            return Err(format!(
-                "{} is not a directory (a symbolic link or a file): a sweep writes only inside its directory; it is left alone",
-                path.display()
-            ));
-        }
+        crate::run_dir::refuse_non_directory(&dir.join(sub))?;
     }
     Ok(())
 }
